@@ -1,0 +1,39 @@
+# polarsmc: every target sets itself up from environment.lock.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+EXTRAS := test,book,dev
+
+.PHONY: venv book test bench lock lab clean
+
+venv: $(STAMP)
+
+$(STAMP): environment.lock pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r environment.lock
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
+	touch $(STAMP)
+
+book: venv
+	rm -rf _build/html _build/.doctrees
+	$(BIN)/jupyter-book build . --path-output . -W -n --keep-going
+
+test: book
+	$(BIN)/python -m pytest
+
+bench: venv
+	$(BIN)/python benchmarks/run.py
+
+lock: venv
+	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev \
+	    --generate-hashes --python-version 3.11 \
+	    --python-platform x86_64-manylinux_2_28 --no-header -o environment.lock
+
+lab: venv
+	$(BIN)/jupyter lab book/
+
+clean:
+	rm -rf _build $(VENV) .pytest_cache benchmarks/*.json
+	find . -name __pycache__ -type d -prune -exec rm -rf {} +

@@ -1,0 +1,17 @@
+"""polarsmc: Chwa (2004), sliding-mode tracking control of wheeled mobile robots in polar
+coordinates, as a tested package.
+
+>>> from polarsmc import simulate, scenario
+>>> result = simulate(scenario(1), duration=2.0)
+>>> result.status
+['ok']
+"""
+
+from .params import Disturbance, Gains, Options, Switching
+from .reference import Posture, Reference
+from .scenarios import Scenario, scenario, scenarios
+from .simulate import Case, SimResult, simulate
+
+__all__ = ["Case", "Disturbance", "Gains", "Options", "Posture", "Reference", "Scenario",
+           "SimResult", "Switching", "scenario", "scenarios", "simulate"]
+__version__ = "0.1.0"

@@ -1,0 +1,89 @@
+"""Per-run metrics: the rows of :meth:`SimResult.summary`, and settling times from records."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import kernel as K
+
+__all__ = ["summary_records", "settling_time", "total_variation"]
+
+
+def _settle(last_unsettled, t_end, status):
+    if status != "ok" or last_unsettled > t_end + 1e-12:
+        return math.nan
+    return float(last_unsettled)
+
+
+def summary_records(result) -> list[dict]:
+    """One dict per run.
+
+    Keys: ``run``, ``label``, ``status``, ``t_end``; final ``position_error`` (planar distance
+    to the reference, m), ``rho_e``, ``phi_e``, ``heading_error`` (theta_e wrapped to
+    (-pi, pi]), ``final_v``, ``final_omega``, ``final_mode``; ``peak_position_error``,
+    ``peak_heading_error``; ``settling_time`` (position error, first instant after which it
+    stays below ``options.settle_distance``; NaN if it never does) and
+    ``heading_settling_time`` (likewise for ``|theta_e|``); ``iae`` and ``ise`` of the
+    position error; ``effort`` = integral of ``u1**2 + u2**2``; ``tv_v`` and ``tv_omega``, the
+    total variation of v and omega over the control samples (the chattering index);
+    ``peak_u1``, ``peak_u2``; ``mode_switches``; ``time_heading_mode``; ``min_det`` (the
+    smallest ``|det|`` of the ``exact`` reading met in a position mode).
+    """
+    rows = []
+    for i in range(result.n_runs):
+        a = result.acc[i]
+        f = result.final[i]
+        status = result.status[i]
+        t_end = float(result.t_end[i])
+        rows.append({
+            "run": i,
+            "label": result.labels[i],
+            "status": status,
+            "t_end": t_end,
+            "position_error": float(f[K.SIG["distance"]]),
+            "rho_e": float(f[K.SIG["rho_e"]]),
+            "phi_e": float(f[K.SIG["phi_e"]]),
+            "heading_error": float(f[K.SIG["theta_e"]]),
+            "final_v": float(f[K.SIG["v"]]),
+            "final_omega": float(f[K.SIG["omega"]]),
+            "final_mode": int(f[K.SIG["mode"]]) if np.isfinite(f[K.SIG["mode"]]) else -1,
+            "peak_position_error": float(a[K.ACC_PEAK_D]),
+            "peak_heading_error": float(a[K.ACC_PEAK_H]),
+            "settling_time": _settle(a[K.ACC_UNSETTLED_D], t_end, status),
+            "heading_settling_time": _settle(a[K.ACC_UNSETTLED_H], t_end, status),
+            "iae": float(a[K.ACC_IAE]),
+            "ise": float(a[K.ACC_ISE]),
+            "effort": float(a[K.ACC_EFFORT]),
+            "tv_v": float(a[K.ACC_TV_V]),
+            "tv_omega": float(a[K.ACC_TV_W]),
+            "peak_u1": float(a[K.ACC_PEAK_U1]),
+            "peak_u2": float(a[K.ACC_PEAK_U2]),
+            "mode_switches": int(a[K.ACC_SWITCHES]),
+            "time_heading_mode": float(a[K.ACC_T_HEADING]),
+            "min_det": float(a[K.ACC_MIN_DET]),
+        })
+    return rows
+
+
+def settling_time(time, signal, tol):
+    """First instant after which ``|signal|`` stays at or below ``tol``; NaN if it never does.
+
+    Examples
+    --------
+    >>> settling_time(np.arange(5.0), np.array([3.0, 2.0, 0.5, 0.1, 0.0]), 1.0)
+    2.0
+    """
+    above = np.flatnonzero(~(np.abs(np.asarray(signal)) <= tol))
+    if above.size == 0:
+        return float(time[0])
+    if above[-1] == len(time) - 1:
+        return math.nan
+    return float(time[above[-1] + 1])
+
+
+def total_variation(signal) -> float:
+    """Sum of ``|x[k+1] - x[k]|``: the chattering index of a sampled input."""
+    x = np.asarray(signal, dtype=float)
+    return float(np.abs(np.diff(x)).sum())

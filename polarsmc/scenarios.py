@@ -1,0 +1,57 @@
+"""Table II of the paper as data: the six scenarios."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .reference import Posture, Reference
+from .simulate import Case
+
+__all__ = ["Scenario", "scenario", "scenarios", "TABLE_II"]
+
+_PI = math.pi
+
+#: Table II as printed: (v_r, omega_r, reference posture, robot posture, description, figure).
+TABLE_II = {
+    1: (5.0, 0.0, (1.0, _PI / 4, _PI / 4), (27.3, 2.38, -0.38), "a straight line", "Fig. 1"),
+    2: (0.0, 0.0, (20.0, 0.0, _PI / 2), (37.3, 2.38, -0.38), "a point outside the origin",
+        "Fig. 2"),
+    3: (5.0, -0.1, (1.0, _PI / 4, _PI / 2), (7.3, 2.38, -0.38), "a curve", "Fig. 3(a)"),
+    4: (-12.0, 0.8, (35.0, _PI / 4, -_PI / 4), (37.3, 2.38, -0.38), "a circle", "Fig. 3(b)"),
+    5: (5.0, 0.0, (30.0, _PI / 4, _PI / 4), (17.3, 2.38, -0.38), "a path toward the origin",
+        "Fig. 3(c)"),
+    6: (4.0, 0.0, (25.0, _PI / 2, 0.0), (0.0, 0.0, 0.0),
+        "a straight line with initial robot position at origin", "Fig. 3(d)"),
+}
+
+
+@dataclass(frozen=True)
+class Scenario(Case):
+    """A row of Table II: a :class:`~polarsmc.simulate.Case` with its number and figure."""
+
+    number: int = 0
+    description: str = ""
+    figure: str = ""
+
+
+def scenario(number: int, *, duration: float = 30.0) -> Scenario:
+    """Scenario ``number`` (1-6) of Table II, with the horizon ``duration`` (default 30 s).
+
+    Examples
+    --------
+    >>> s = scenario(4)
+    >>> s.reference.v, s.robot.rho, s.figure
+    ((-12.0,), 37.3, 'Fig. 3(b)')
+    """
+    if isinstance(number, bool) or number not in TABLE_II:
+        raise ValueError(f"scenario must be one of 1-6, got {number!r}")
+    v, w, ref, robot, text, fig = TABLE_II[number]
+    return Scenario(reference=Reference.constant(Posture(*ref), v, w), robot=Posture(*robot),
+                    duration=duration, label=f"Scenario {number}", number=number,
+                    description=text, figure=fig)
+
+
+def scenarios(numbers=range(1, 7), *, duration: float = 30.0) -> list[Scenario]:
+    """The scenarios ``numbers`` (default all six)."""
+    return [scenario(n, duration=duration) for n in numbers]
