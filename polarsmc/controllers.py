@@ -99,14 +99,22 @@ def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
     return np.linalg.solve(A, r), s, det
 
 
-def heading_law(q_c, z_c, q_r, z_r, gains, *, signum="sat", width=0.05):
-    """Heading-direction controller: surface (34), law (35).  Returns ``(u, s)``."""
+def heading_law(q_c, z_c, q_r, z_r, gains, *, signum="sat", width=0.05, brake=False):
+    """Heading-direction controller: surface (34), law (35).  Returns ``(u, s)``.
+
+    ``brake=True``: ``u1 = -q1 (v_c - v_r) - p1 sat(v_c - v_r)`` instead of (35)'s ``u1 = 0``
+    (see :class:`~polarsmc.params.Switching`).
+    """
     e_theta = tracking_errors(q_c, q_r)[2]
     e_theta_dot = z_c[1] - z_r[1]
     s_theta = e_theta_dot + gains.k3_heading * e_theta
     u2 = (-gains.k3_heading * e_theta_dot - gains.q2 * s_theta
           - gains.p2 * switch(s_theta, signum, width))
-    return np.array([0.0, u2]), np.array([0.0, s_theta])
+    u1 = 0.0
+    if brake:
+        s_v = z_c[0] - z_r[0]
+        u1 = -gains.q1 * s_v - gains.p1 * switch(s_v, signum, width)
+    return np.array([u1, u2]), np.array([0.0, s_theta])
 
 
 def select_mode(mode, distance, v_c, v_r, switching):
@@ -119,7 +127,7 @@ def select_mode(mode, distance, v_c, v_r, switching):
     --------
     >>> from polarsmc.params import Switching
     >>> sw = Switching()
-    >>> select_mode(0, 0.01, 0.0, 0.0, sw), select_mode(2, 0.05, 0.0, 0.0, sw)
+    >>> select_mode(0, 0.01, 0.0, 0.0, sw), select_mode(2, 0.2, 0.0, 0.0, sw)
     (2, 2)
     >>> select_mode(2, 0.5, 0.0, 0.0, sw), select_mode(0, 1.0, 0.0, -1.0, sw)
     (0, 1)

@@ -41,8 +41,8 @@ N_PAR = 9
 # options
 (OPT_SIGN, OPT_WIDTH, OPT_RHOEPS, OPT_EXACT, OPT_DETTOL, OPT_ENTER_D, OPT_EXIT_D,
  OPT_ENTER_V, OPT_STILL_V, OPT_BOUND, OPT_FREEZE, OPT_SETTLE_D, OPT_SETTLE_H, OPT_DT,
- OPT_SUB) = range(15)
-N_OPT = 15
+ OPT_SUB, OPT_BRAKE) = range(16)
+N_OPT = 16
 # running metrics
 (ACC_PEAK_D, ACC_PEAK_H, ACC_IAE, ACC_ISE, ACC_EFFORT, ACC_TV_V, ACC_TV_W, ACC_SWITCHES,
  ACC_UNSETTLED_D, ACC_UNSETTLED_H, ACC_PEAK_U1, ACC_PEAK_U2, ACC_T_HEADING, ACC_PREV_V,
@@ -166,15 +166,22 @@ def position_control(rho_c, phi_c, theta_c, v_c, omega_c, rho_r, phi_r, theta_r,
 
 
 @njit(cache=True)
-def heading_control(theta_c, omega_c, theta_r, omega_r, par, opt):
-    """Law (35) with surface (34).  Returns u1, u2, s_theta."""
+def heading_control(theta_c, v_c, omega_c, theta_r, v_r, omega_r, par, opt):
+    """Law (35) with surface (34).  Returns u1, u2, s_theta.
+
+    ``u1 = 0`` as in (35), or, with the ``brake`` option, ``-q1 (v_c - v_r) - p1 sat(v_c - v_r)``.
+    """
     k3h = par[PAR_K3H]
+    u1 = 0.0
+    if opt[OPT_BRAKE] != 0.0:
+        s_v = v_c - v_r
+        u1 = -par[PAR_Q1] * s_v - par[PAR_P1] * switch(s_v, int(opt[OPT_SIGN]), opt[OPT_WIDTH])
     theta_e = wrap(theta_c - theta_r)
     theta_e_dot = omega_c - omega_r
     s_theta = theta_e_dot + k3h * theta_e
     u2 = (-k3h * theta_e_dot - par[PAR_Q2] * s_theta
           - par[PAR_P2] * switch(s_theta, int(opt[OPT_SIGN]), opt[OPT_WIDTH]))
-    return 0.0, u2, s_theta
+    return u1, u2, s_theta
 
 
 @njit(cache=True)
@@ -306,7 +313,7 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
         mode = new_mode
         det = 1.0
         if mode == 2:
-            u1, u2, s_th = heading_control(th, w, thr, w_r, p, opt)
+            u1, u2, s_th = heading_control(th, v, w, thr, v_r, w_r, p, opt)
             s1 = 0.0
             s2 = s_th
         else:
@@ -332,6 +339,8 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
             for m in range(N_SIG):
                 rec[i, j, m] = sig[m]
         st[ST_TEND] = t
+        if mode != 2:
+            acc[i, ACC_MIN_DET] = min(acc[i, ACC_MIN_DET], abs(det))
         if not (math.isfinite(u1) and math.isfinite(u2)) or abs(u1) > bound or abs(u2) > bound:
             st[ST_STATUS] = 1.0
             st[ST_DONE] = 1.0
@@ -351,8 +360,6 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
         acc[i, ACC_PEAK_H] = max(acc[i, ACC_PEAK_H], abs(theta_e))
         acc[i, ACC_PEAK_U1] = max(acc[i, ACC_PEAK_U1], abs(u1))
         acc[i, ACC_PEAK_U2] = max(acc[i, ACC_PEAK_U2], abs(u2))
-        if mode != 2:
-            acc[i, ACC_MIN_DET] = min(acc[i, ACC_MIN_DET], abs(det))
         if k > 0:
             acc[i, ACC_TV_V] += abs(v - acc[i, ACC_PREV_V])
             acc[i, ACC_TV_W] += abs(w - acc[i, ACC_PREV_W])

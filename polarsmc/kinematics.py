@@ -61,7 +61,7 @@ def polar_rates(rho, phi, theta, v, omega):
     --------
     A robot at (1, 0) heading along +y turns about the origin at unit rate:
 
-    >>> [float(r) for r in polar_rates(1.0, 0.0, np.pi / 2, 1.0, 0.0)]
+    >>> [round(float(r), 12) for r in polar_rates(1.0, 0.0, np.pi / 2, 1.0, 0.0)]
     [0.0, 1.0, 0.0]
     """
     alpha = phi - theta

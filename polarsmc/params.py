@@ -113,6 +113,12 @@ class Switching:
     sets ``u1 = 0``, the disturbance can push the robot away while it turns, and this
     hysteresis band is what brings the position controller back.
 
+    ``brake=True`` (the default) departs from (35): in the heading mode it sets
+    ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
+    so that the robot stops instead of coasting at the speed it had when the mode began.
+    With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the seed;
+    the book's reproducibility chapter shows both.
+
     Examples
     --------
     >>> Switching(enter_distance=0.2, exit_distance=0.1)
@@ -121,14 +127,17 @@ class Switching:
     ValueError: exit_distance must be > enter_distance (hysteresis), got 0.1 <= 0.2
     """
 
-    enter_distance: float = 0.02
-    exit_distance: float = 0.1
-    enter_speed: float = 0.05
+    enter_distance: float = 0.05
+    exit_distance: float = 0.25
+    enter_speed: float = 0.02
     still_speed: float = 1e-9
+    brake: bool = True
 
     def __post_init__(self):
         _coerce(self, {"enter_distance": check_positive, "exit_distance": check_positive,
                        "enter_speed": check_positive, "still_speed": _nonneg})
+        if not isinstance(self.brake, bool):
+            raise ValueError(f"brake must be True or False, got {self.brake!r}")
         if not self.exit_distance > self.enter_distance:
             raise ValueError(
                 "exit_distance must be > enter_distance (hysteresis), "

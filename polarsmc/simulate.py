@@ -105,6 +105,7 @@ def _options_vector(options: Options, switching: Switching) -> np.ndarray:
     opt[K.OPT_SETTLE_H] = options.settle_heading
     opt[K.OPT_DT] = options.dt
     opt[K.OPT_SUB] = float(options.substeps)
+    opt[K.OPT_BRAKE] = 1.0 if switching.brake else 0.0
     return opt
 
 

@@ -18,8 +18,8 @@ def switch(x, signum: str = "sat", width: float = 0.05):
 
     Examples
     --------
-    >>> float(switch(0.01, "sat", 0.05)), float(switch(0.01, "sign"))
-    (0.2, 1.0)
+    >>> float(switch(0.025, "sat", 0.05)), float(switch(0.01, "sign"))
+    (0.5, 1.0)
     """
     if signum == "sign":
         return np.sign(x)

@@ -1,0 +1,66 @@
+# Jupyter Book 1.0.4 configuration for the polarsmc book.
+title: "polarsmc: sliding-mode tracking in polar coordinates, reproduced"
+author: polarsmc developers
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [_build, .venv, "**.ipynb_checkpoints", polarsmc, tests, benchmarks, README.md]
+
+execute:
+  # force: the cache does not notice changes in the package the notebooks import
+  execute_notebooks: force
+  timeout: 600
+  allow_errors: false
+  stderr_output: show
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - dollarmath
+    - substitution
+  myst_dmath_double_inline: true
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  use_download_button: false
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+  comments:
+    hypothesis: false
+    utterances: false
+
+launch_buttons:
+  thebe: false
+  binderhub_url: ""
+  jupyterhub_url: ""
+  colab_url: ""
+  deepnote_url: ""
+
+repository:
+  url: ""
+
+sphinx:
+  extra_extensions:
+    - sphinx_proof
+  config:
+    # everything the HTML needs is served with it: no CDN, no intersphinx
+    html_static_path: [book/_static]
+    mathjax_path: mathjax/tex-chtml.js
+    mathjax3_config:
+      tex:
+        tags: none
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    intersphinx_mapping: {}
+    html_theme_options:
+      use_download_button: false
+      use_fullscreen_button: false
+      search_bar_text: Search the book
+    bibtex_reference_style: author_year
+    suppress_warnings: ["mystnb.unknown_mime_type"]

@@ -1,0 +1,5 @@
+format: jb-book
+root: book/index
+chapters:
+  - file: book/01_introduction
+  - file: book/references

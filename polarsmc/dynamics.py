@@ -1,0 +1,84 @@
+"""Torque-level model (8)/(18) of a differential-drive robot and the computed torque (19).
+
+The robot: mass ``m``, inertia ``I_c`` about its centre of mass, which lies a distance ``d``
+ahead of the wheel-axle midpoint, wheels of radius ``r`` at ``+-b`` from it.  Reducing the
+Euler-Lagrange equations (1) with the rolling constraint (9) by ``S(q)`` (4) gives (8),
+``H(q) z_dot + F(q, z) = tau`` with ``tau = (tau_l, tau_r)`` and
+
+    H = (r / 2) [[m, -I0 / b], [m, I0 / b]],          I0 = I_c + m d**2
+    F = (r / 2) [[-m d w**2 - m d v w / b], [-m d w**2 + m d v w / b]],
+
+the structure of :cite:t:`fierro1997`'s model (the book derives it with sympy).  The
+numbers in :class:`Robot` are our choice, of the size of a laboratory robot; the paper
+gives none, and with (19) the closed loop does not depend on them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .params import _coerce, _nonneg, check_positive
+
+__all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_plant", "wheel_torques"]
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Physical parameters of the differential-drive robot (SI units)."""
+
+    m: float = 10.0      # mass, kg
+    I_c: float = 0.5     # yaw inertia about the centre of mass, kg m^2
+    r: float = 0.05      # wheel radius, m
+    b: float = 0.25      # half the axle length, m
+    d: float = 0.05      # centre of mass ahead of the axle midpoint, m
+
+    def __post_init__(self):
+        _coerce(self, {"m": check_positive, "I_c": check_positive, "r": check_positive,
+                       "b": check_positive, "d": _nonneg})
+
+    @property
+    def I0(self) -> float:
+        """Yaw inertia about the axle midpoint, ``I_c + m d^2``."""
+        return self.I_c + self.m * self.d**2
+
+
+def H_matrix(robot: Robot) -> np.ndarray:
+    """``H(q)`` of (8); for this robot it does not depend on ``q``."""
+    r, m, b, I0 = robot.r, robot.m, robot.b, robot.I0
+    return 0.5 * r * np.array([[m, -I0 / b], [m, I0 / b]])
+
+
+def F_vector(z, robot: Robot) -> np.ndarray:
+    """``F(q, z)`` of (8): the Coriolis and centripetal terms, ``z = (v, omega)``."""
+    v, w = z
+    r, m, b, d = robot.r, robot.m, robot.b, robot.d
+    return 0.5 * r * np.array([-m * d * w**2 - m * d * v * w / b,
+                               -m * d * w**2 + m * d * v * w / b])
+
+
+def computed_torque(z, zr_dot, u, robot: Robot) -> np.ndarray:
+    """Computed-torque law (19): ``tau = H z_r_dot + F(q, z) + H u``."""
+    H = H_matrix(robot)
+    return H @ np.asarray(zr_dot, float) + F_vector(z, robot) + H @ np.asarray(u, float)
+
+
+def torque_plant(z, tau, f, robot: Robot) -> np.ndarray:
+    """``z_dot`` of the disturbed dynamics (18), ``H z_dot + F + tau_d = tau``, ``tau_d = H f``."""
+    H = H_matrix(robot)
+    return np.linalg.solve(H, np.asarray(tau, float) - F_vector(z, robot) - H @ np.asarray(f, float))
+
+
+def wheel_torques(result, run: int = 0, robot: Robot | None = None) -> np.ndarray:
+    """Wheel torques ``(tau_l, tau_r)`` that (19) applies along a recorded run.
+
+    Returns an array of shape (n_time, 2).  The reference velocities are piecewise
+    constant, so ``z_r_dot = 0`` between their breaks.
+    """
+    robot = Robot() if robot is None else robot
+    H = H_matrix(robot)
+    v, w = result["v"][run], result["omega"][run]
+    u = np.stack([result["u1"][run], result["u2"][run]], axis=-1)
+    F = np.stack([F_vector((a, b), robot) for a, b in zip(v, w)]) if v.size else np.zeros((0, 2))
+    return u @ H.T + F

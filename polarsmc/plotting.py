@@ -1,0 +1,105 @@
+"""Figures in the paper's layout.  Plot functions take a result and an optional ``ax``,
+return the matplotlib objects, and never simulate."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["xy_plot", "errors_plot", "velocities_plot", "scenario_figure", "REF_STYLE",
+           "ROBOT_STYLE"]
+
+#: The paper's convention: reference dashed, robot solid.
+REF_STYLE = dict(color="0.35", linestyle="--", linewidth=1.4, label="reference")
+ROBOT_STYLE = dict(color="C0", linestyle="-", linewidth=1.6, label="robot")
+
+
+def _ax(ax):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    return ax
+
+
+def _valid(result, run):
+    t = result.time
+    keep = t <= result.t_end[run] + 1e-12
+    return keep
+
+
+def xy_plot(result, run: int = 0, ax=None):
+    """x-y plane: reference dashed, robot solid, start markers.  Returns the axes."""
+    ax = _ax(ax)
+    k = _valid(result, run)
+    ax.plot(result["x_r"][run][k], result["y_r"][run][k], **REF_STYLE)
+    ax.plot(result["x"][run][k], result["y"][run][k], **ROBOT_STYLE)
+    ax.plot(result["x_r"][run][0], result["y_r"][run][0], "o", color="0.35", ms=4)
+    ax.plot(result["x"][run][0], result["y"][run][0], "o", color="C0", ms=4)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def _lines(result, run, names, labels, ax, ylabel):
+    ax = _ax(ax)
+    k = _valid(result, run)
+    lines = [ax.plot(result.time[k], result[n][run][k], label=lab)[0]
+             for n, lab in zip(names, labels)]
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(ylabel)
+    ax.axhline(0.0, color="0.7", linewidth=0.8)
+    if len(lines) > 1:
+        ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def errors_plot(result, run: int = 0, which: str = "rho_e", ax=None):
+    """One tracking error (13) against time: ``which`` in rho_e, phi_e, theta_e."""
+    units = {"rho_e": r"$\rho_e$ (m)", "phi_e": r"$\phi_e$ (rad)", "theta_e": r"$\theta_e$ (rad)"}
+    return _lines(result, run, [which], [which], ax, units[which])
+
+
+def velocities_plot(result, run: int = 0, ax=None):
+    """``v`` and ``omega`` of the robot, with the reference's dashed."""
+    ax = _ax(ax)
+    k = _valid(result, run)
+    t = result.time[k]
+    ax.plot(t, result["v"][run][k], color="C0", label="$v_c$ (m/s)")
+    ax.plot(t, result["v_r"][run][k], color="C0", linestyle="--", label="$v_r$")
+    ax.plot(t, result["omega"][run][k], color="C1", label=r"$\omega_c$ (rad/s)")
+    ax.plot(t, result["omega_r"][run][k], color="C1", linestyle="--", label=r"$\omega_r$")
+    ax.set_xlabel("t (s)")
+    ax.legend(loc="best", fontsize="small", ncol=2)
+    return ax
+
+
+def scenario_figure(result, run: int = 0, torques=None):
+    """The paper's panels for one run: x-y, rho_e, phi_e, theta_e, and v, omega
+    (and wheel torques when ``torques``, an (n_time, 2) array, is given).  Returns the figure."""
+    import matplotlib.pyplot as plt
+
+    n = 6 if torques is not None else 5
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), layout="constrained")
+    axes = axes.ravel()
+    xy_plot(result, run, axes[0])
+    axes[0].set_title("(a) x-y")
+    for ax, which, tag in zip(axes[1:4], ("rho_e", "phi_e", "theta_e"), "bcd"):
+        errors_plot(result, run, which, ax)
+        ax.set_title(f"({tag}) {which}")
+    velocities_plot(result, run, axes[4])
+    axes[4].set_title("(e) velocities")
+    if torques is not None:
+        k = _valid(result, run)
+        axes[5].plot(result.time[k], np.asarray(torques)[k, 0], label=r"$\tau_l$")
+        axes[5].plot(result.time[k], np.asarray(torques)[k, 1], label=r"$\tau_r$")
+        axes[5].set_xlabel("t (s)")
+        axes[5].set_ylabel("N m")
+        axes[5].legend(fontsize="small")
+        axes[5].set_title("(f) wheel torques (19)")
+    else:
+        axes[5].set_visible(False)
+    fig.suptitle(result.labels[run] or f"run {run}")
+    del n
+    return fig

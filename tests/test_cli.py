@@ -1,0 +1,103 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from polarsmc.cli import main
+
+
+def run_cli(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_run_all_json(capsys):
+    code, out, err = run_cli(["run", "--scenario", "all", "--json", "--duration", "5"], capsys)
+    assert code == 0 and err == ""
+    rows = json.loads(out)
+    assert [r["scenario"] for r in rows] == [1, 2, 3, 4, 5, 6]
+    for r in rows:
+        assert {"scenario", "position_error", "heading_error", "final_v", "final_omega", "status",
+                "mode_switches"} <= set(r)
+        assert r["status"] == "ok"
+        assert -3.1416 < r["heading_error"] <= 3.1416
+
+
+def test_run_one_json_matches_api(capsys):
+    from polarsmc import scenario, simulate
+
+    code, out, _ = run_cli(["run", "--scenario", "4", "--json", "--duration", "3", "--seed", "9"],
+                           capsys)
+    row = json.loads(out)
+    api = simulate(scenario(4), seed=9, duration=3.0, record_interval=None).summary_records()[0]
+    assert row["position_error"] == api["position_error"]
+    assert row["final_v"] == api["final_v"]
+
+
+def test_custom_case_and_csv(tmp_path, capsys):
+    csv = tmp_path / "run.csv"
+    code, out, err = run_cli(["run", "--vr", "1", "--wr", "0.1", "--reference", "5,0,1.57",
+                              "--robot", "3,1,0", "--duration", "2", "--no-disturbance",
+                              "--csv", str(csv)], capsys)
+    assert code == 0, err
+    assert "custom: status=ok" in out
+    import pandas as pd
+
+    frame = pd.read_csv(csv)
+    assert len(frame) == 201 and frame["f1"].abs().max() == 0.0
+
+
+def test_exact_derivative_option_reports_singular_or_diverged(capsys):
+    code, out, _ = run_cli(["run", "--scenario", "4", "--derivative", "exact", "--json",
+                            "--duration", "5"], capsys)
+    assert code == 0 and json.loads(out)["status"] == "diverged"
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["run", "--scenario", "7"], "scenario must be 1-6"),
+    (["run", "--scenario", "x"], "scenario must be 1-6"),
+    (["run", "--vr", "1", "--wr", "0", "--reference", "1,2", "--robot", "1,0,0"], "RHO,PHI,THETA"),
+    (["run", "--vr", "1", "--wr", "0", "--reference", "1,2,a", "--robot", "1,0,0"], "three numbers"),
+    (["run", "--vr", "nan", "--wr", "0", "--reference", "1,2,3", "--robot", "1,0,0"], "finite"),
+    (["run", "--vr", "1", "--wr", "0", "--reference", "1,2,3", "--robot=-1,0,0"], "rho must be >= 0"),
+    (["run", "--scenario", "1", "--dt", "0"], "dt must be > 0"),
+    (["run", "--scenario", "1", "--dt", "-0.001"], "dt must be > 0"),
+    (["run", "--scenario", "1", "--duration", "0"], "duration must be > 0"),
+    (["run", "--scenario", "1", "--duration", "-3"], "duration must be > 0"),
+    (["run", "--scenario", "1", "--k0", "1"], "k0 must be > 1"),
+    (["run", "--scenario", "1", "--seed", "-2"], "seed must be an integer >= 0"),
+    (["run", "--scenario", "1", "--csv", "/nonexistent-dir/x.csv"], "cannot write"),
+    (["run", "--vr", "1"], "give --scenario N, or all of"),
+    (["run", "--scenario", "1", "--vr", "1"], "not both"),
+    (["reproduce", "--out", "/proc/polarsmc-nope"], "cannot"),
+    (["fly"], "invalid choice"),
+])
+def test_bad_input_exits_2_with_one_line(args, fragment, capsys):
+    code, out, err = run_cli(args, capsys)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("polarsmc: error: ")
+    assert fragment in err
+    assert "Traceback" not in err
+
+
+def test_module_entry_point_subprocess():
+    p = subprocess.run([sys.executable, "-m", "polarsmc", "run", "--scenario", "0"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2
+    assert p.stderr.count("\n") == 1 and "scenario must be 1-6" in p.stderr
+
+
+def test_reproduce_writes_csv_summary_and_figures(tmp_path, capsys):
+    code, out, err = run_cli(["reproduce", "--out", str(tmp_path)], capsys)
+    assert code == 0, err
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == sorted([f"scenario_{n}.{e}" for n in range(1, 7) for e in ("csv", "png")]
+                           + ["summary.csv"])
+    import pandas as pd
+
+    summary = pd.read_csv(tmp_path / "summary.csv")
+    assert summary["status"].tolist() == ["ok"] * 6
+    assert (tmp_path / "scenario_1.png").stat().st_size > 20_000

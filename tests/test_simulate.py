@@ -1,0 +1,192 @@
+import numpy as np
+import pytest
+
+from polarsmc import (Case, Disturbance, Gains, Options, Posture, Reference, Switching, scenario,
+                      scenarios, simulate)
+
+NO_DIST = Disturbance(kind="none")
+
+
+def test_batch_equals_one_by_one_bit_for_bit():
+    cases = scenarios()
+    gains = [Gains(), Gains(q1=12.0), Gains(), Gains(k1=3.0), Gains(), Gains()]
+    batch = simulate(cases, gains=gains, seed=7, duration=3.0, record_interval=0.01)
+    for i, c in enumerate(cases):
+        one = simulate(c, gains=gains[i], seed=batch.seeds[i], duration=3.0, record_interval=0.01)
+        assert np.array_equal(one.signals[0], batch.signals[i], equal_nan=True)
+        assert np.array_equal(one.acc[0], batch.acc[i])
+
+
+def test_run_zero_of_an_int_seeded_batch_equals_the_case_alone():
+    a = simulate([scenario(1), scenario(2)], seed=3, duration=1.0)
+    b = simulate(scenario(1), seed=3, duration=1.0)
+    assert np.array_equal(a.signals[0], b.signals[0])
+
+
+def test_same_seed_same_result_other_seed_other_result():
+    a = simulate(scenario(1), seed=11, duration=2.0)
+    b = simulate(scenario(1), seed=11, duration=2.0)
+    c = simulate(scenario(1), seed=12, duration=2.0)
+    assert np.array_equal(a.signals, b.signals)
+    assert not np.array_equal(a.signals, c.signals)
+
+
+def test_recording_interval_and_block_do_not_change_the_integration():
+    full = simulate(scenario(3), seed=1, duration=5.0, record_interval=1e-3, block=700)
+    coarse = simulate(scenario(3), seed=1, duration=5.0, record_interval=0.5)
+    summary = simulate(scenario(3), seed=1, duration=5.0, record_interval=None)
+    assert np.array_equal(full.signals[0, ::500], coarse.signals[0])
+    assert np.array_equal(full.final, summary.final)
+    assert np.array_equal(full.acc, summary.acc)
+    assert summary.time.size == 0 and summary.signals.shape[1] == 0
+
+
+def test_disturbance_statistics_and_hold():
+    r = simulate(scenario(1), seed=5, duration=20.0, record_interval=1e-3)
+    f = r["f1"][0][:-1]
+    assert abs(f.mean()) < 0.02
+    assert f.var() == pytest.approx(0.5, rel=0.03)
+    clipped = simulate(scenario(1), seed=5, duration=2.0, record_interval=1e-3,
+                       disturbance=Disturbance(kind="clipped"))
+    fc = clipped["f1"][0][:-1]
+    assert np.abs(fc).max() <= 0.5 and np.mean(np.abs(fc) == 0.5) > 0.3
+    # held per control period: recording every 2 ms with dt = 1 ms sees independent draws
+    assert abs(np.corrcoef(f[:-1], f[1:])[0, 1]) < 0.03
+
+
+def test_no_disturbance_is_deterministic_and_seed_free():
+    a = simulate(scenario(4), seed=1, duration=2.0, disturbance=NO_DIST)
+    b = simulate(scenario(4), seed=2, duration=2.0, disturbance=NO_DIST)
+    assert np.array_equal(a.signals, b.signals)
+    assert np.all(a["f1"][0][:-1] == 0.0)
+
+
+def test_polar_angles_are_continuous():
+    r = simulate(scenario(4), seed=0, duration=30.0, record_interval=1e-3)
+    for name in ("phi", "phi_r", "theta", "theta_r"):
+        jumps = np.abs(np.diff(r[name][0]))
+        assert jumps.max() < 0.1, name
+
+
+def test_to_frame_and_summary_shapes():
+    r = simulate(scenarios([1, 2]), duration=1.0, record_interval=0.1)
+    f = r.to_frame()
+    assert len(f) == 2 * 11
+    assert {"run", "label", "t", "x", "rho_e", "u1", "mode"} <= set(f.columns)
+    assert f.groupby("run")["t"].max().tolist() == [1.0, 1.0]
+    s = r.summary()
+    assert len(s) == 2 and s["status"].tolist() == ["ok", "ok"]
+    assert r["rho_e"].shape == (2, 11) and r.states.shape == (2, 11, 5)
+    with pytest.raises(KeyError, match="unknown signal"):
+        r["nope"]
+
+
+def test_diverging_run_ends_with_clear_status_not_nans():
+    r = simulate(scenario(4), options=Options(derivative="exact"), duration=5.0, seed=0)
+    assert r.status == ["diverged"]
+    row = r.summary_records()[0]
+    assert row["t_end"] < 5.0
+    assert np.isfinite(row["position_error"])
+    f = r.to_frame()
+    assert f["t"].max() <= row["t_end"] + 1e-12
+    assert np.isfinite(f.drop(columns=["label"]).to_numpy(dtype=float)).all()
+
+
+def test_singular_status_when_determinant_vanishes():
+    r = simulate(scenario(2), options=Options(derivative="exact"), duration=10.0, seed=0)
+    assert r.status == ["singular"]
+    assert r.summary_records()[0]["min_det"] < 1e-3
+
+
+def test_reference_stops_inside_rho_eps():
+    ref = Reference.constant(Posture(2.0, 0.0, np.pi), v=1.0, omega=0.0)   # heads to the origin
+    r = simulate(Case(reference=ref, robot=Posture(3.0, 0.5, 0.0)), duration=4.0,
+                 disturbance=NO_DIST, record_interval=0.01)
+    rho_r = r["rho_r"][0]
+    assert rho_r.min() < 0.01
+    stop = np.argmax(rho_r < 0.01)
+    assert np.all(r["v_r"][0][stop + 1:] == 0.0)
+    assert np.ptp(rho_r[stop + 1:]) == 0.0
+
+
+def test_reference_matches_closed_form():
+    from polarsmc.reference import closed_form
+
+    s = scenario(4)
+    r = simulate(s, duration=10.0, disturbance=NO_DIST, record_interval=0.1)
+    x, y, th = closed_form(s.reference.start, -12.0, 0.8, r.time)
+    np.testing.assert_allclose(r["x_r"][0], x, atol=1e-8)
+    np.testing.assert_allclose(r["y_r"][0], y, atol=1e-8)
+
+
+def test_piecewise_constant_reference():
+    ref = Reference(start=Posture(5.0, 0.0, np.pi / 2), times=(0.0, 2.0), v=(1.0, 0.0),
+                    omega=(0.0, 0.0))
+    r = simulate(Case(reference=ref, robot=Posture(4.0, 0.0, np.pi / 2)), duration=6.0,
+                 disturbance=NO_DIST, record_interval=0.5)
+    assert r["v_r"][0][r.time < 2.0].tolist() == [1.0] * 4
+    assert np.all(r["v_r"][0][r.time >= 2.0] == 0.0)
+    assert r["y_r"][0][-1] == pytest.approx(2.0, abs=1e-9)
+
+
+def test_scenario6_starts_at_origin_and_leaves_it():
+    r = simulate(scenario(6), duration=5.0, disturbance=NO_DIST, record_interval=0.01)
+    assert r["rho"][0][0] == 0.0
+    assert r.status == ["ok"]
+    assert np.all(np.isfinite(r.signals[0]))
+    assert r["distance"][0][-1] < 0.05
+
+
+def test_freeze_rule_keeps_scenario6_at_the_origin():
+    """The paper's literal rule (rates zero below rho_eps) leaves a robot at the origin stuck."""
+    r = simulate(scenario(6), duration=5.0, options=Options(origin="freeze"),
+                 disturbance=NO_DIST, record_interval=0.01)
+    assert np.all(r["rho"][0] == 0.0)
+    assert r["distance"][0][-1] > 20.0
+
+
+# Bounds from the measured finals (see the book's scenarios chapter), with a margin of
+# at least 5x, and never looser than 0.05 m / 0.02 rad for moving references.
+FINAL_BOUNDS = {1: (0.01, 0.005), 2: (0.05, 0.01), 3: (0.01, 0.005), 4: (0.01, 0.005),
+                5: (0.01, 0.005), 6: (0.01, 0.005)}
+
+
+def test_six_scenarios_converge(six):
+    for row in six.summary_records():
+        n = int(row["label"].split()[-1])
+        d, h = FINAL_BOUNDS[n]
+        assert row["status"] == "ok", row
+        assert row["position_error"] < d, row
+        assert abs(row["heading_error"]) < h, row
+
+
+def test_six_scenarios_converge_across_seeds():
+    r = simulate(scenarios() * 4, seed=[s for s in range(4) for _ in range(6)], record_interval=None)
+    rows = r.summary_records()
+    for row in rows:
+        n = int(row["label"].split()[-1])
+        d, h = FINAL_BOUNDS[n]
+        assert row["status"] == "ok" and row["position_error"] < d and abs(row["heading_error"]) < h, row
+
+
+def test_scenario4_velocity_follows_negative_reference(six):
+    t = six.time
+    v = six["v"][3]
+    assert np.all(v[t > 5.0] < 0)
+    assert abs(v[-1] + 12.0) < 0.05
+
+
+def test_scenario2_position_first_then_heading(six):
+    t = six.time
+    mode = six["mode"][1]
+    switch_t = t[np.argmax(mode == 2)]
+    assert mode[0] == 0 and mode[-1] == 2
+    d = six["distance"][1]
+    th = np.abs(six["theta_e"][1])
+    assert d[np.searchsorted(t, switch_t)] < 0.05 and th[np.searchsorted(t, switch_t)] > 0.1
+    assert th[-1] < 0.01
+
+
+def test_switching_hysteresis_validated():
+    with pytest.raises(ValueError, match="exit_distance"):
+        Switching(enter_distance=1.0, exit_distance=0.5)
