@@ -25,6 +25,7 @@ bibtex_bibfiles:
   - book/references.bib
 
 html:
+  favicon: book/_static/favicon.png
   use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false
@@ -48,9 +49,12 @@ repository:
 sphinx:
   extra_extensions:
     - sphinx_proof
+  local_extensions:
+    offline: book/_ext
   config:
     # everything the HTML needs is served with it: no CDN, no intersphinx
     html_static_path: [book/_static]
+    html_extra_path: [book/_extra]
     mathjax_path: mathjax/tex-chtml.js
     mathjax3_config:
       tex:
@@ -58,6 +62,8 @@ sphinx:
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     intersphinx_mapping: {}
+    html_context:
+      default_mode: light
     html_theme_options:
       use_download_button: false
       use_fullscreen_button: false

@@ -261,6 +261,17 @@ def plant_rk4(x, y, th, v, w, a1, a2, h, freeze, rho_eps):
 
 
 @njit(cache=True)
+def reference_step(xr, yr, thr, v_r, w_r, h):
+    """Exact step of the reference model (12) (written in Cartesian form) over ``h`` with
+    ``v_r``, ``omega_r`` constant: a straight segment or a circular arc."""
+    if w_r == 0.0:
+        return xr + v_r * h * math.cos(thr), yr + v_r * h * math.sin(thr), thr
+    th_new = thr + w_r * h
+    return (xr + v_r / w_r * (math.sin(th_new) - math.sin(thr)),
+            yr - v_r / w_r * (math.cos(th_new) - math.cos(thr)), th_new)
+
+
+@njit(cache=True)
 def _segment_velocity(t, seg_t, seg_v, seg_w, n_seg):
     j = 0
     for m in range(1, n_seg):
@@ -385,8 +396,8 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
             rho_c = math.sqrt(x * x + y * y)
             if rho_c > 0.0:
                 phi_c = phi_c + wrap(math.atan2(y, x) - phi_c)    # continuous polar angle
-        for _ in range(n_sub):
-            xr, yr, thr, _v, _w = plant_rk4(xr, yr, thr, v_r, w_r, 0.0, 0.0, h, False, rho_eps)
+        if v_r != 0.0 or w_r != 0.0:
+            xr, yr, thr = reference_step(xr, yr, thr, v_r, w_r, dt)
         rho_r = math.sqrt(xr * xr + yr * yr)
         if rho_r > 0.0:
             phir = phir + wrap(math.atan2(yr, xr) - phir)

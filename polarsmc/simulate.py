@@ -227,7 +227,8 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
         if disturbance.kind != "none" and m > 0:
             for i, g in enumerate(gens):
-                dist[i, :m] = g.normal(0.0, std, size=(m, 2))
+                g.standard_normal(out=dist[i, :m])       # same stream as g.normal(0, 1, (m, 2))
+            dist[:, :m] *= std
             if disturbance.kind == "clipped":
                 np.clip(dist, -disturbance.bound, disturbance.bound, out=dist)
         K.run_block(k, k_stop, n_steps, rec_every, state, par, opt, seg_t, seg_v, seg_w, n_seg,

@@ -1,0 +1,122 @@
+"""Open every page of the built book in headless Chromium (Debian's) and check it.
+
+Fails on a console error, a failed request, any request to a host other than loopback, a
+MathJax error or untypeset math, and an image that did not load.  Outside CI the test skips
+(saying so) when chromium or the built book is missing; with POLARSMC_REQUIRE_BROWSER=1
+(set by .ci/run) it fails instead.
+"""
+
+import functools
+import http.server
+import os
+import shutil
+import threading
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+REQUIRED = os.environ.get("POLARSMC_REQUIRE_BROWSER") == "1"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+pytestmark = pytest.mark.browser
+
+
+def _need(condition, why):
+    if not condition:
+        if REQUIRED:
+            pytest.fail(why + " (required in CI)")
+        pytest.skip(why)
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture(scope="module")
+def server():
+    _need(HTML.joinpath("index.html").exists(), "book not built: run `make book` first")
+    handler = functools.partial(_Quiet, directory=str(HTML))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    _need(CHROMIUM is not None, "chromium not installed (apt-get install chromium)")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(
+            executable_path=CHROMIUM, headless=True,
+            args=["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update",
+                  "--disable-sync"])
+        yield b
+        b.close()
+
+
+def _pages():
+    if not HTML.exists():
+        return []
+    skip = {"search.html", "genindex.html"}
+    return sorted(str(p.relative_to(HTML)) for p in HTML.rglob("*.html")
+                  if p.name not in skip and "_static" not in p.parts and "_sources" not in p.parts)
+
+
+PAGES = _pages()
+
+
+def test_book_has_pages():
+    _need(bool(PAGES), "book not built: run `make book` first")
+    assert any(p.startswith("book/") for p in PAGES)
+
+
+@pytest.mark.parametrize("page", PAGES or ["(none)"])
+def test_page_loads_cleanly(page, server, browser):
+    _need(page != "(none)", "book not built")
+    problems = []
+    ctx = browser.new_context()
+    pg = ctx.new_page()
+    pg.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
+    pg.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+    pg.on("requestfailed", lambda r: problems.append(f"failed: {r.url} {r.failure}"))
+
+    def on_request(req):
+        host = urlparse(req.url).hostname
+        if req.url.startswith(("data:", "blob:", "about:")):
+            return
+        if host not in ("127.0.0.1", "localhost"):
+            problems.append(f"external request: {req.url}")
+
+    def on_response(resp):
+        if resp.status >= 400:
+            problems.append(f"HTTP {resp.status}: {resp.url}")
+
+    pg.on("request", on_request)
+    pg.on("response", on_response)
+    pg.goto(f"{server}/{page}", wait_until="networkidle")
+    has_math = pg.evaluate("() => document.querySelector('.math, span.math, div.math') !== null")
+    if has_math:
+        pg.wait_for_function("() => window.MathJax && MathJax.startup && MathJax.startup.promise",
+                             timeout=15000)
+        pg.evaluate("() => MathJax.startup.promise")
+        n_err = pg.evaluate("() => document.querySelectorAll('mjx-merror, .MathJax_Error').length")
+        if n_err:
+            problems.append(f"{n_err} MathJax errors")
+        raw = pg.evaluate(r"""() => Array.from(document.querySelectorAll('.math'))
+            .filter(e => !e.querySelector('mjx-container')).length""")
+        if raw:
+            problems.append(f"{raw} math elements not typeset")
+    broken = pg.evaluate("""() => Array.from(document.images)
+        .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)""")
+    problems += [f"broken image: {src}" for src in broken]
+    ctx.close()
+    assert not problems, "\n".join(problems)
