@@ -9,9 +9,10 @@ coordinates, as a tested package.
 
 from .params import Disturbance, Gains, Options, Switching
 from .reference import Posture, Reference
-from .scenarios import Scenario, scenario, scenarios
+from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
 from .simulate import Case, SimResult, simulate
 
 __all__ = ["Case", "Disturbance", "Gains", "Options", "Posture", "Reference", "Scenario",
-           "SimResult", "Switching", "scenario", "scenarios", "simulate"]
+           "SimResult", "Switching", "scenario", "scenario5_toward_origin", "scenarios",
+           "simulate"]
 __version__ = "0.1.0"

@@ -132,7 +132,7 @@ def select_mode(mode, distance, v_c, v_r, switching):
     >>> select_mode(2, 0.5, 0.0, 0.0, sw), select_mode(0, 1.0, 0.0, -1.0, sw)
     (0, 1)
     """
-    position = 1 if v_r < 0.0 else 0
+    position = 1 if (v_r < 0.0 and switching.n_surface) else 0
     still = abs(v_r) <= switching.still_speed
     if mode == 2:
         return 2 if (still and distance <= switching.exit_distance) else position

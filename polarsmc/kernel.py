@@ -41,8 +41,8 @@ N_PAR = 9
 # options
 (OPT_SIGN, OPT_WIDTH, OPT_RHOEPS, OPT_EXACT, OPT_DETTOL, OPT_ENTER_D, OPT_EXIT_D,
  OPT_ENTER_V, OPT_STILL_V, OPT_BOUND, OPT_FREEZE, OPT_SETTLE_D, OPT_SETTLE_H, OPT_DT,
- OPT_SUB, OPT_BRAKE) = range(16)
-N_OPT = 16
+ OPT_SUB, OPT_BRAKE, OPT_USE_N) = range(17)
+N_OPT = 17
 # running metrics
 (ACC_PEAK_D, ACC_PEAK_H, ACC_IAE, ACC_ISE, ACC_EFFORT, ACC_TV_V, ACC_TV_W, ACC_SWITCHES,
  ACC_UNSETTLED_D, ACC_UNSETTLED_H, ACC_PEAK_U1, ACC_PEAK_U2, ACC_T_HEADING, ACC_PREV_V,
@@ -187,7 +187,7 @@ def heading_control(theta_c, v_c, omega_c, theta_r, v_r, omega_r, par, opt):
 @njit(cache=True)
 def next_mode(mode, distance, v_c, v_r, opt):
     """Table I with hysteresis (see controllers.select_mode)."""
-    position = 1 if v_r < 0.0 else 0
+    position = 1 if (v_r < 0.0 and opt[OPT_USE_N] != 0.0) else 0
     still = abs(v_r) <= opt[OPT_STILL_V]
     if mode == 2:
         if still and distance <= opt[OPT_EXIT_D]:
@@ -286,7 +286,8 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
     dt = opt[OPT_DT]
     n_sub = int(opt[OPT_SUB])
     h = dt / n_sub
-    freeze = opt[OPT_FREEZE] != 0.0
+    freeze = opt[OPT_FREEZE] == 1.0
+    joint = opt[OPT_FREEZE] == 2.0
     rho_eps = opt[OPT_RHOEPS]
     bound = opt[OPT_BOUND]
     st = state[i]
@@ -316,7 +317,9 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
             v_r, w_r = _segment_velocity(t, seg_t[i], seg_v[i], seg_w[i], n_seg[i])
         distance = math.sqrt((x - xr) ** 2 + (y - yr) ** 2)
         mode = int(st[ST_MODE])
-        new_mode = next_mode(mode, distance, v, v_r, opt)
+        # a robot whose posture the origin rule holds is not moving, whatever v says
+        held = rho_c < rho_eps and (freeze or (joint and st[ST_FROZEN] != 0.0))
+        new_mode = next_mode(mode, distance, 0.0 if held else v, v_r, opt)
         if k > 0 and new_mode != mode:
             acc[i, ACC_SWITCHES] += 1.0
         if k == 0 or new_mode != mode:
@@ -390,6 +393,9 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
                 rho_c, phi_c, th, v, w = plant_rk4(rho_c, phi_c, th, v, w, a1, a2, h, True, rho_eps)
             x = rho_c * math.cos(phi_c)
             y = rho_c * math.sin(phi_c)
+        elif held:
+            v = v + dt * a1                 # robot and reference both inside rho_eps: posture held
+            w = w + dt * a2
         else:
             for _ in range(n_sub):
                 x, y, th, v, w = plant_rk4(x, y, th, v, w, a1, a2, h, False, rho_eps)

@@ -116,6 +116,9 @@ class Switching:
     ``brake=True`` (the default) departs from (35): in the heading mode it sets
     ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
     so that the robot stops instead of coasting at the speed it had when the mode began.
+    ``n_surface=False`` keeps the surface (17) and law (20) for ``v_r < 0`` too (Table I's
+    second row switched off), to show what the N-surface is for.
+
     With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the seed;
     the book's reproducibility chapter shows both.
 
@@ -132,12 +135,14 @@ class Switching:
     enter_speed: float = 0.02
     still_speed: float = 1e-9
     brake: bool = True
+    n_surface: bool = True
 
     def __post_init__(self):
         _coerce(self, {"enter_distance": check_positive, "exit_distance": check_positive,
                        "enter_speed": check_positive, "still_speed": _nonneg})
-        if not isinstance(self.brake, bool):
-            raise ValueError(f"brake must be True or False, got {self.brake!r}")
+        for name in ("brake", "n_surface"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         if not self.exit_distance > self.enter_distance:
             raise ValueError(
                 "exit_distance must be > enter_distance (hysteresis), "
@@ -168,7 +173,7 @@ class Disturbance:
 
 DERIVATIVES = ("kinematic", "exact")
 SIGNUMS = ("sat", "sign")
-ORIGIN_RULES = ("cartesian", "freeze")
+ORIGIN_RULES = ("joint", "cartesian", "freeze")
 
 
 @dataclass(frozen=True)
@@ -193,10 +198,14 @@ class Options:
     rho_eps : float
         ``rho_epsilon`` of Section III: below it the reference stops (``v_r = omega_r = 0``),
         and the controller divides by ``max(rho, rho_eps)`` instead of ``rho``.
-    origin : {"cartesian", "freeze"}
-        How the robot is integrated.  ``"cartesian"`` integrates (10) (no singularity at the
-        origin) and derives the polar state from it; ``"freeze"`` integrates (11) with the
-        paper's rule ``rho_dot = phi_dot = theta_dot = 0`` for ``rho_c < rho_eps``.
+    origin : {"joint", "cartesian", "freeze"}
+        How Section IV's rule "all rates zero for rho_c, rho_r < rho_eps" is read.
+        ``"joint"`` (default): the robot is integrated in Cartesian form (10), which has no
+        singularity at the origin, and its posture is held only while *both* the robot and the
+        (stopped) reference are inside ``rho_eps``.  ``"cartesian"``: never held.
+        ``"freeze"``: (11) is integrated with the robot's rates zero whenever
+        ``rho_c < rho_eps``, whatever the reference does; a robot starting at the origin, as in
+        Scenario 6, then never moves.
     det_tol : float
         With ``derivative="exact"``, a run whose determinant falls below this in magnitude
         stops with status ``"singular"``.
@@ -213,7 +222,7 @@ class Options:
     signum: str = "sat"
     boundary_layer: float = 0.05
     rho_eps: float = 0.01
-    origin: str = "cartesian"
+    origin: str = "joint"
     det_tol: float = 1e-3
     diverge_bound: float = 1e6
     settle_distance: float = 0.05

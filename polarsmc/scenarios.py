@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from .reference import Posture, Reference
 from .simulate import Case
 
-__all__ = ["Scenario", "scenario", "scenarios", "TABLE_II"]
+__all__ = ["Scenario", "scenario", "scenarios", "scenario5_toward_origin", "TABLE_II"]
 
 _PI = math.pi
 
@@ -55,3 +55,18 @@ def scenario(number: int, *, duration: float = 30.0) -> Scenario:
 def scenarios(numbers=range(1, 7), *, duration: float = 30.0) -> list[Scenario]:
     """The scenarios ``numbers`` (default all six)."""
     return [scenario(n, duration=duration) for n in numbers]
+
+
+def scenario5_toward_origin(*, duration: float = 30.0) -> Scenario:
+    """Scenario 5 with the reference heading *toward* the origin (theta_r(0) = 5 pi / 4).
+
+    As printed, Table II gives theta_r(0) = phi_r(0) = pi/4, so the reference drives radially
+    *away* from the origin, although the text calls it "a path toward the origin" and says the
+    distance from the origin becomes small.  Turning the heading by pi is the smallest change
+    that matches the text; the reference then reaches ``rho_eps`` after about 6 s and stops.
+    """
+    v, w, ref, robot, _, fig = TABLE_II[5]
+    return Scenario(reference=Reference.constant(Posture(ref[0], ref[1], ref[2] + _PI), v, w),
+                    robot=Posture(*robot), duration=duration,
+                    label="Scenario 5 (toward the origin)", number=5,
+                    description="a path toward the origin (theta_r(0) turned by pi)", figure=fig)

@@ -100,12 +100,13 @@ def _options_vector(options: Options, switching: Switching) -> np.ndarray:
     opt[K.OPT_ENTER_V] = switching.enter_speed
     opt[K.OPT_STILL_V] = switching.still_speed
     opt[K.OPT_BOUND] = options.diverge_bound
-    opt[K.OPT_FREEZE] = 1.0 if options.origin == "freeze" else 0.0
+    opt[K.OPT_FREEZE] = {"cartesian": 0.0, "freeze": 1.0, "joint": 2.0}[options.origin]
     opt[K.OPT_SETTLE_D] = options.settle_distance
     opt[K.OPT_SETTLE_H] = options.settle_heading
     opt[K.OPT_DT] = options.dt
     opt[K.OPT_SUB] = float(options.substeps)
     opt[K.OPT_BRAKE] = 1.0 if switching.brake else 0.0
+    opt[K.OPT_USE_N] = 1.0 if switching.n_surface else 0.0
     return opt
 
 

@@ -190,3 +190,26 @@ def test_scenario2_position_first_then_heading(six):
 def test_switching_hysteresis_validated():
     with pytest.raises(ValueError, match="exit_distance"):
         Switching(enter_distance=1.0, exit_distance=0.5)
+
+
+def test_origin_rules_on_scenario5_toward_origin():
+    """'joint' (default) reproduces both Fig. 3(c) read as a path toward the origin and
+    Fig. 3(d); never holding the posture ('cartesian') loses the robot near the origin."""
+    from polarsmc import scenario5_toward_origin
+
+    cases = [scenario5_toward_origin()] * 3
+    joint = simulate(cases, seed=[1, 2, 3], record_interval=None).summary_records()
+    cart = simulate(cases, seed=[1, 2, 3], record_interval=None,
+                    options=Options(origin="cartesian")).summary_records()
+    assert all(r["status"] == "ok" and r["position_error"] < 0.01 for r in joint)
+    assert max(r["position_error"] for r in cart) > 0.1
+
+
+def test_m_surface_for_negative_vr_converges_to_theta_e_pi():
+    """Without the N-surface, Scenario 4's robot tracks the position driving forwards:
+    theta_e -> pi, as the analysis after (31) predicts."""
+    r = simulate(scenario(4), switching=Switching(n_surface=False), record_interval=None)
+    row = r.summary_records()[0]
+    assert row["position_error"] < 0.05
+    assert abs(abs(row["heading_error"]) - np.pi) < 0.01
+    assert row["final_v"] > 11.0
