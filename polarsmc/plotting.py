@@ -5,12 +5,24 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["xy_plot", "errors_plot", "velocities_plot", "scenario_figure", "REF_STYLE",
-           "ROBOT_STYLE"]
+__all__ = ["xy_plot", "errors_plot", "velocities_plot", "scenario_figure", "use_book_style",
+           "REF_STYLE", "ROBOT_STYLE"]
 
 #: The paper's convention: reference dashed, robot solid.
 REF_STYLE = dict(color="0.35", linestyle="--", linewidth=1.4, label="reference")
 ROBOT_STYLE = dict(color="C0", linestyle="-", linewidth=1.6, label="robot")
+
+
+def use_book_style():
+    """One look for every figure of the book (fonts, grid, size); returns the rc dict."""
+    import matplotlib as mpl
+
+    style = {"figure.figsize": (7.0, 3.6), "figure.dpi": 100, "savefig.dpi": 100,
+             "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
+             "axes.spines.right": False, "font.size": 10, "legend.frameon": False,
+             "figure.constrained_layout.use": True}
+    mpl.rcParams.update(style)
+    return style
 
 
 def _ax(ax):
