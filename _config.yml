@@ -59,6 +59,7 @@ sphinx:
     mathjax3_config:
       tex:
         tags: none
+    numfig: false
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     intersphinx_mapping: {}

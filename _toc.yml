@@ -2,4 +2,11 @@ format: jb-book
 root: book/index
 chapters:
   - file: book/01_introduction
+  - file: book/02_model
+  - file: book/03_surfaces
+  - file: book/04_theorem1
+  - file: book/05_heading
+  - file: book/06_scenarios
+  - file: book/07_reproducibility
+  - file: book/08_environment
   - file: book/references

@@ -9,7 +9,7 @@ __all__ = ["xy_plot", "errors_plot", "velocities_plot", "scenario_figure", "use_
            "REF_STYLE", "ROBOT_STYLE"]
 
 #: The paper's convention: reference dashed, robot solid.
-REF_STYLE = dict(color="0.35", linestyle="--", linewidth=1.4, label="reference")
+REF_STYLE = dict(color="k", linestyle="--", linewidth=1.3, label="reference", zorder=3)
 ROBOT_STYLE = dict(color="C0", linestyle="-", linewidth=1.6, label="robot")
 
 
@@ -19,7 +19,7 @@ def use_book_style():
 
     style = {"figure.figsize": (7.0, 3.6), "figure.dpi": 100, "savefig.dpi": 100,
              "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
-             "axes.spines.right": False, "font.size": 10, "legend.frameon": False,
+             "axes.spines.right": False, "font.size": 11, "legend.frameon": False,
              "figure.constrained_layout.use": True}
     mpl.rcParams.update(style)
     return style
@@ -45,7 +45,7 @@ def xy_plot(result, run: int = 0, ax=None):
     k = _valid(result, run)
     ax.plot(result["x_r"][run][k], result["y_r"][run][k], **REF_STYLE)
     ax.plot(result["x"][run][k], result["y"][run][k], **ROBOT_STYLE)
-    ax.plot(result["x_r"][run][0], result["y_r"][run][0], "o", color="0.35", ms=4)
+    ax.plot(result["x_r"][run][0], result["y_r"][run][0], "o", color="k", ms=4)
     ax.plot(result["x"][run][0], result["y"][run][0], "o", color="C0", ms=4)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -92,8 +92,7 @@ def scenario_figure(result, run: int = 0, torques=None):
     (and wheel torques when ``torques``, an (n_time, 2) array, is given).  Returns the figure."""
     import matplotlib.pyplot as plt
 
-    n = 6 if torques is not None else 5
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), layout="constrained")
+    fig, axes = plt.subplots(3, 2, figsize=(8.5, 9.0), layout="constrained")
     axes = axes.ravel()
     xy_plot(result, run, axes[0])
     axes[0].set_title("(a) x-y")
@@ -113,5 +112,4 @@ def scenario_figure(result, run: int = 0, torques=None):
     else:
         axes[5].set_visible(False)
     fig.suptitle(result.labels[run] or f"run {run}")
-    del n
     return fig
