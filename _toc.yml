@@ -8,5 +8,6 @@ chapters:
   - file: book/05_heading
   - file: book/06_scenarios
   - file: book/07_reproducibility
-  - file: book/08_environment
+  - file: book/08_beyond
+  - file: book/09_environment
   - file: book/references

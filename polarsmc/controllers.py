@@ -22,7 +22,7 @@ from .surfaces import surface, switch, switch_rate, tracking_errors
 __all__ = ["MODES", "position_law", "heading_law", "select_mode", "determinant"]
 
 #: Mode numbers used in results: Table I's three rows.
-MODES = {0: "position (v_r >= 0)", 1: "position (v_r < 0)", 2: "heading"}
+MODES = {0: "position (v_r >= 0)", 1: "position (v_r < 0)", 2: "heading", 3: "baseline"}
 
 
 def _rates(q_c, z_c, q_r, z_r, rho_eps):

@@ -41,8 +41,9 @@ N_PAR = 9
 # options
 (OPT_SIGN, OPT_WIDTH, OPT_RHOEPS, OPT_EXACT, OPT_DETTOL, OPT_ENTER_D, OPT_EXIT_D,
  OPT_ENTER_V, OPT_STILL_V, OPT_BOUND, OPT_FREEZE, OPT_SETTLE_D, OPT_SETTLE_H, OPT_DT,
- OPT_SUB, OPT_BRAKE, OPT_USE_N) = range(17)
-N_OPT = 17
+ OPT_SUB, OPT_BRAKE, OPT_USE_N, OPT_CTRL, OPT_KX, OPT_KY, OPT_KTH, OPT_KV, OPT_G1,
+ OPT_G2) = range(24)
+N_OPT = 24
 # running metrics
 (ACC_PEAK_D, ACC_PEAK_H, ACC_IAE, ACC_ISE, ACC_EFFORT, ACC_TV_V, ACC_TV_W, ACC_SWITCHES,
  ACC_UNSETTLED_D, ACC_UNSETTLED_H, ACC_PEAK_U1, ACC_PEAK_U2, ACC_T_HEADING, ACC_PREV_V,
@@ -185,6 +186,20 @@ def heading_control(theta_c, v_c, omega_c, theta_r, v_r, omega_r, par, opt):
 
 
 @njit(cache=True)
+def kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, opt):
+    """Baseline: Kanayama et al.'s law (robot-frame errors) and a velocity loop.
+    Returns u1, u2 (see baselines.kanayama_law)."""
+    c = math.cos(theta)
+    s = math.sin(theta)
+    e_x = c * (x_r - x) + s * (y_r - y)
+    e_y = -s * (x_r - x) + c * (y_r - y)
+    e_theta = wrap(theta_r - theta)
+    v_k = v_r * math.cos(e_theta) + opt[OPT_KX] * e_x
+    omega_k = omega_r + v_r * (opt[OPT_KY] * e_y + opt[OPT_KTH] * math.sin(e_theta))
+    return opt[OPT_KV] * (v_k - v), opt[OPT_KV] * (omega_k - omega)
+
+
+@njit(cache=True)
 def next_mode(mode, distance, v_c, v_r, opt):
     """Table I with hysteresis (see controllers.select_mode)."""
     position = 1 if (v_r < 0.0 and opt[OPT_USE_N] != 0.0) else 0
@@ -320,13 +335,20 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
         # a robot whose posture the origin rule holds is not moving, whatever v says
         held = rho_c < rho_eps and (freeze or (joint and st[ST_FROZEN] != 0.0))
         new_mode = next_mode(mode, distance, 0.0 if held else v, v_r, opt)
-        if k > 0 and new_mode != mode:
+        if k > 0 and new_mode != mode and opt[OPT_CTRL] == 0.0:
             acc[i, ACC_SWITCHES] += 1.0
         if k == 0 or new_mode != mode:
             st[ST_MODE] = new_mode
         mode = new_mode
         det = 1.0
-        if mode == 2:
+        if opt[OPT_CTRL] == 1.0:
+            mode = 3
+            st[ST_MODE] = 3.0
+            u1, u2 = kanayama_control(x, y, th, v, w, xr, yr, thr, v_r, w_r, opt)
+            s1 = 0.0
+            s2 = 0.0
+            s_th = 0.0
+        elif mode == 2:
             u1, u2, s_th = heading_control(th, v, w, thr, v_r, w_r, p, opt)
             s1 = 0.0
             s2 = s_th
@@ -353,13 +375,13 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
             for m in range(N_SIG):
                 rec[i, j, m] = sig[m]
         st[ST_TEND] = t
-        if mode != 2:
+        if mode < 2:
             acc[i, ACC_MIN_DET] = min(acc[i, ACC_MIN_DET], abs(det))
         if not (math.isfinite(u1) and math.isfinite(u2)) or abs(u1) > bound or abs(u2) > bound:
             st[ST_STATUS] = 1.0
             st[ST_DONE] = 1.0
             return
-        if opt[OPT_EXACT] != 0.0 and mode != 2 and abs(det) < opt[OPT_DETTOL]:
+        if opt[OPT_EXACT] != 0.0 and mode < 2 and abs(det) < opt[OPT_DETTOL]:
             st[ST_STATUS] = 2.0
             st[ST_DONE] = 1.0
             return
@@ -386,8 +408,8 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
         if k == n_steps:
             return
         # plant over one control period: z_dot = z_r_dot + u - f, z_r_dot = 0 within segments
-        a1 = u1 - f1
-        a2 = u2 - f2
+        a1 = opt[OPT_G1] * u1 - f1
+        a2 = opt[OPT_G2] * u2 - f2
         if freeze:
             for _ in range(n_sub):
                 rho_c, phi_c, th, v, w = plant_rk4(rho_c, phi_c, th, v, w, a1, a2, h, True, rho_eps)

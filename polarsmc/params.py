@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-__all__ = ["Gains", "Switching", "Disturbance", "Options", "check_finite", "check_positive"]
+__all__ = ["Gains", "Switching", "Disturbance", "Options", "Kanayama", "check_finite",
+           "check_positive"]
 
 
 def check_finite(name: str, value) -> float:
@@ -171,6 +172,26 @@ class Disturbance:
         _coerce(self, {"variance": _nonneg, "bound": _nonneg})
 
 
+@dataclass(frozen=True)
+class Kanayama:
+    """Gains of the classical baseline, Kanayama et al.'s tracking law with a velocity loop.
+
+    ``v_k = v_r cos e_theta + kx e_x``, ``omega_k = omega_r + v_r (ky e_y + kth sin e_theta)``
+    with the errors in the robot's frame, and ``u = kv (z_k - z)`` drives the velocity-level
+    plant (22) to them.  ``ky = kth**2 / 4`` is the critically damped choice for the
+    linearised heading/lateral loop.
+    """
+
+    kx: float = 1.0
+    ky: float = 1.0
+    kth: float = 2.0
+    kv: float = 10.0
+
+    def __post_init__(self):
+        _coerce(self, {n: check_positive for n in ("kx", "ky", "kth", "kv")})
+
+
+CONTROLLERS = ("chwa", "kanayama")
 DERIVATIVES = ("kinematic", "exact")
 SIGNUMS = ("sat", "sign")
 ORIGIN_RULES = ("joint", "cartesian", "freeze")
@@ -214,6 +235,15 @@ class Options:
         status ``"diverged"``.
     settle_distance, settle_heading : float
         Tolerances for the settling times of the summary (m, rad).
+    controller : {"chwa", "kanayama"}
+        ``"chwa"``: Table I's three controllers.  ``"kanayama"``: the classical baseline of
+        :class:`Kanayama` instead (for comparisons; it ignores ``derivative`` and ``signum``).
+    kanayama : Kanayama
+        Gains of the baseline.
+    input_gain : tuple of float
+        Multiplies ``u`` in the plant, ``z_dot = z_r_dot + diag(input_gain) u - f``: what a
+        computed torque (19) built on a wrong ``H`` does (e.g. a mass error scales ``u1``).
+        Both entries must be > 0; (1, 1) is the paper's exact model.
     """
 
     dt: float = 1e-3
@@ -227,6 +257,9 @@ class Options:
     diverge_bound: float = 1e6
     settle_distance: float = 0.05
     settle_heading: float = 0.02
+    controller: str = "chwa"
+    kanayama: Kanayama = Kanayama()
+    input_gain: tuple = (1.0, 1.0)
 
     def __post_init__(self):
         _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
@@ -234,7 +267,13 @@ class Options:
                                                    "settle_heading")})
         if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1:
             raise ValueError(f"substeps must be an integer >= 1, got {self.substeps!r}")
+        gain = tuple(check_positive("input_gain", g) for g in self.input_gain)
+        if len(gain) != 2:
+            raise ValueError(f"input_gain must be a pair of numbers > 0, got {self.input_gain!r}")
+        object.__setattr__(self, "input_gain", gain)
+        if not isinstance(self.kanayama, Kanayama):
+            raise ValueError("kanayama must be a Kanayama")
         for name, allowed in (("derivative", DERIVATIVES), ("signum", SIGNUMS),
-                              ("origin", ORIGIN_RULES)):
+                              ("origin", ORIGIN_RULES), ("controller", CONTROLLERS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")

@@ -107,6 +107,10 @@ def _options_vector(options: Options, switching: Switching) -> np.ndarray:
     opt[K.OPT_SUB] = float(options.substeps)
     opt[K.OPT_BRAKE] = 1.0 if switching.brake else 0.0
     opt[K.OPT_USE_N] = 1.0 if switching.n_surface else 0.0
+    opt[K.OPT_CTRL] = 1.0 if options.controller == "kanayama" else 0.0
+    kg = options.kanayama
+    opt[K.OPT_KX], opt[K.OPT_KY], opt[K.OPT_KTH], opt[K.OPT_KV] = kg.kx, kg.ky, kg.kth, kg.kv
+    opt[K.OPT_G1], opt[K.OPT_G2] = options.input_gain
     return opt
 
 

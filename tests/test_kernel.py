@@ -120,3 +120,19 @@ def test_rk4_freeze_rule_holds_the_posture_inside_rho_eps():
     s = K.plant_rk4(0.005, 1.0, 0.2, 1.0, 0.5, 0.3, 0.1, 0.01, True, 0.01)
     assert s[:3] == (0.005, 1.0, 0.2)
     assert s[3:] == pytest.approx((1.003, 0.501))
+
+
+@given(state)
+def test_kanayama_kernel_equals_numpy(x):
+    from polarsmc.baselines import kanayama_law
+    from polarsmc.kinematics import polar_to_cartesian
+    from polarsmc.params import Kanayama
+
+    rc, pc, tc, v, w, rr, pr, tr, vr, wr = x
+    xc, yc, _ = polar_to_cartesian(rc, pc, tc)
+    xr, yr, _ = polar_to_cartesian(rr, pr, tr)
+    kg = Kanayama(kx=1.5, ky=0.7, kth=2.5, kv=8.0)
+    opt = _options_vector(Options(controller="kanayama", kanayama=kg), Switching())
+    got = K.kanayama_control(xc, yc, tc, v, w, xr, yr, tr, vr, wr, opt)
+    want = kanayama_law(xc, yc, tc, v, w, xr, yr, tr, vr, wr, kg)
+    np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-9)

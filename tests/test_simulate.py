@@ -213,3 +213,23 @@ def test_m_surface_for_negative_vr_converges_to_theta_e_pi():
     assert row["position_error"] < 0.05
     assert abs(abs(row["heading_error"]) - np.pi) < 0.01
     assert row["final_v"] > 11.0
+
+
+def test_kanayama_baseline_tracks_lines_but_not_a_point():
+    """The classical tracker follows Scenario 1's line but cannot stabilise Scenario 2's point
+    (no smooth time-invariant feedback can), which the polar controller does."""
+    r = simulate(scenarios([1, 2]), options=Options(controller="kanayama"), record_interval=None)
+    rows = r.summary_records()
+    assert rows[0]["position_error"] < 0.01 and rows[0]["final_mode"] == 3
+    assert rows[1]["position_error"] > 1.0 or abs(rows[1]["heading_error"]) > 0.5
+    assert rows[0]["mode_switches"] == 0
+
+
+def test_input_gain_scales_the_applied_input():
+    """With f = 0, input_gain = (a, b) makes v_dot = a u1, omega_dot = b u2."""
+    r = simulate(scenario(3, duration=0.5), options=Options(input_gain=(0.5, 2.0)),
+                 disturbance=NO_DIST, record_interval=1e-3)
+    dv = np.diff(r["v"][0]) / 1e-3
+    dw = np.diff(r["omega"][0]) / 1e-3
+    np.testing.assert_allclose(dv, 0.5 * r["u1"][0][:-1], rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(dw, 2.0 * r["u2"][0][:-1], rtol=1e-9, atol=1e-6)

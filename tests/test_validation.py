@@ -95,3 +95,18 @@ def test_simulate_rejects_invalid():
         scenario(7)
     with pytest.raises(ValueError, match=r"initial velocity"):
         Case(reference=s.reference, robot=s.robot, velocity=(1.0, np.nan))
+
+
+def test_baseline_and_model_error_options_validated():
+    from polarsmc.params import Kanayama
+
+    with pytest.raises(ValueError, match=r"controller must be one of"):
+        Options(controller="pid")
+    with pytest.raises(ValueError, match=r"input_gain must be > 0"):
+        Options(input_gain=(0.0, 1.0))
+    with pytest.raises(ValueError, match=r"input_gain must be a pair"):
+        Options(input_gain=(1.0,))
+    with pytest.raises(ValueError, match=r"kx must be > 0"):
+        Kanayama(kx=0.0)
+    with pytest.raises(ValueError, match=r"kanayama must be a Kanayama"):
+        Options(kanayama=3)
