@@ -25,6 +25,7 @@ test: book
 
 bench: venv
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/book.py
 
 lock: venv
 	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev \
@@ -35,5 +36,5 @@ lab: venv
 	$(BIN)/jupyter lab book/
 
 clean:
-	rm -rf _build $(VENV) .pytest_cache benchmarks/*.json
+	rm -rf _build $(VENV) .pytest_cache
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

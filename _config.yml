@@ -59,7 +59,9 @@ sphinx:
     mathjax3_config:
       tex:
         tags: none
-    numfig: false
+    numfig_format:
+      figure: "Figure %s"
+      table: "Table %s"
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     intersphinx_mapping: {}

@@ -1,5 +1,7 @@
 format: jb-book
 root: book/index
+options:
+  numbered: true
 chapters:
   - file: book/01_introduction
   - file: book/02_model

@@ -1,0 +1,43 @@
+"""Time the book (`make bench`): a clean `jupyter-book build` and nbval over book/.
+
+Targets (issue #3): the whole book from a clean _build in <= 120 s; nbval over the book in
+<= 90 s.  Prints the figures and writes them to benchmarks/book.json.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+OUT = ROOT / "benchmarks" / "book.json"
+
+
+def timed(cmd):
+    t0 = time.perf_counter()
+    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def main() -> int:
+    shutil.rmtree(ROOT / "_build", ignore_errors=True)
+    build = timed([str(BIN / "jupyter-book"), "build", ".", "--path-output", ".", "-W", "-n",
+                   "--keep-going"])
+    nbval = timed([sys.executable, "-m", "pytest", "-q", "book"])
+    figures = {"book_clean_build_s": round(build, 1), "nbval_book_s": round(nbval, 1),
+               "targets": {"book_clean_build_s": 120, "nbval_book_s": 90}}
+    figures["all_targets_met"] = build <= 120 and nbval <= 90
+    for k, v in figures.items():
+        print(f"{k:24s} {v}")
+    OUT.write_text(json.dumps(figures, indent=2) + "\n")
+    print(f"written to {OUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
