@@ -88,8 +88,23 @@ def velocities_plot(result, run: int = 0, ax=None):
 
 
 def scenario_figure(result, run: int = 0, torques=None):
-    """The paper's panels for one run: x-y, rho_e, phi_e, theta_e, and v, omega
-    (and wheel torques when ``torques``, an (n_time, 2) array, is given).  Returns the figure."""
+    """The paper's panels for one run, in a 3x2 grid.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result (``record_interval`` not None).
+    run : int
+        Which run of the batch.
+    torques : array of shape (n_time, 2), optional
+        Wheel torques to plot in the last panel (see :func:`polarsmc.dynamics.wheel_torques`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Panels (a) x-y (reference dashed, robot solid), (b)-(d) rho_e, phi_e, theta_e,
+        (e) v and omega with the reference's, (f) the torques or nothing.
+    """
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(3, 2, figsize=(8.5, 9.0), layout="constrained")
