@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import kernel as K
+from .disturbance import fill, streams
 from .params import Disturbance, Gains, Options, Switching, check_finite, check_positive
 from .reference import Posture, Reference
 
@@ -222,20 +223,14 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     acc[:, K.ACC_MIN_DET] = np.inf
     rec = np.full((n, max(n_rec, 1), K.N_SIG), np.nan)
     final = np.full((n, K.N_SIG), np.nan)
-    gens = [np.random.Generator(np.random.PCG64(s)) for s in seeds]
-    std = float(np.sqrt(disturbance.variance))
+    gens = streams(seeds)
     dist = np.zeros((n, min(block, n_steps), 2))
 
     k = 0
     while k <= n_steps:
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
-        if disturbance.kind != "none" and m > 0:
-            for i, g in enumerate(gens):
-                g.standard_normal(out=dist[i, :m])       # same stream as g.normal(0, 1, (m, 2))
-            dist[:, :m] *= std
-            if disturbance.kind == "clipped":
-                np.clip(dist, -disturbance.bound, disturbance.bound, out=dist)
+        fill(dist, gens, m, disturbance)
         K.run_block(k, k_stop, n_steps, rec_every, state, par, opt, seg_t, seg_v, seg_w, n_seg,
                     dist, acc, rec, final)
         k = k_stop + 1

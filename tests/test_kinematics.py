@@ -82,3 +82,20 @@ def test_cartesian_to_polar_keeps_phi_continuous():
 def test_cartesian_to_polar_at_origin_uses_heading_or_previous():
     assert cartesian_to_polar(0.0, 0.0, 0.7)[1] == 0.7
     assert cartesian_to_polar(0.0, 0.0, 0.7, phi_prev=-2.0)[1] == -2.0
+
+
+def test_reference_accelerations_match_finite_differences_of_the_rates():
+    from polarsmc.reference import Posture, closed_form, reference_accelerations, reference_rates
+
+    start = Posture(8.0, 0.4, 2.0)
+    for v, w in ((5.0, 0.0), (-3.0, 0.6), (2.0, -0.3)):
+        t = np.linspace(0.0, 2.0, 2001)
+        x, y, th = closed_form(start, v, w, t)
+        rho, phi = np.hypot(x, y), np.unwrap(np.arctan2(y, x))
+        rates = np.array(reference_rates(rho, phi, th, v, w))
+        acc = np.array(reference_accelerations(rho, phi, th, v, w))
+        fd = np.gradient(rates, t, axis=1)
+        np.testing.assert_allclose(acc[:, 5:-5], fd[:, 5:-5], atol=1e-4)
+        # and the rates are those of the closed-form path
+        np.testing.assert_allclose(rates[0, 5:-5], np.gradient(rho, t)[5:-5], atol=1e-4)
+        np.testing.assert_allclose(rates[1, 5:-5], np.gradient(phi, t)[5:-5], atol=1e-4)
