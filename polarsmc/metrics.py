@@ -8,7 +8,7 @@ import numpy as np
 
 from . import kernel as K
 
-__all__ = ["summary_records", "settling_time", "total_variation"]
+__all__ = ["summary_records", "settling_time", "total_variation", "converged"]
 
 
 def _settle(last_unsettled, t_end, status):
@@ -87,3 +87,22 @@ def total_variation(signal) -> float:
     """Sum of ``|x[k+1] - x[k]|``: the chattering index of a sampled input."""
     x = np.asarray(signal, dtype=float)
     return float(np.abs(np.diff(x)).sum())
+
+
+def converged(summary, distance: float = 0.05, heading: float = 0.02):
+    """Which runs of a summary ended ``ok`` within ``distance`` (m) and ``heading`` (rad).
+
+    ``summary`` is :meth:`SimResult.summary` (a DataFrame, giving a boolean Series) or
+    :meth:`SimResult.summary_records` (a list of dicts, giving a boolean array).
+
+    Examples
+    --------
+    >>> converged([{"status": "ok", "position_error": 0.01, "heading_error": -0.001},
+    ...            {"status": "diverged", "position_error": 0.0, "heading_error": 0.0}]).tolist()
+    [True, False]
+    """
+    if isinstance(summary, list):
+        return np.array([r["status"] == "ok" and r["position_error"] < distance
+                         and abs(r["heading_error"]) < heading for r in summary])
+    return ((summary["status"] == "ok") & (summary["position_error"] < distance)
+            & (summary["heading_error"].abs() < heading))
