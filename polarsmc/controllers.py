@@ -50,7 +50,7 @@ def determinant(q_c, e, s_theta, gains, *, kind="M", signum="sat", width=0.05):
 
 
 def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
-                 signum="sat", width=0.05, rho_eps=0.01, zr_dot=(0.0, 0.0)):
+                 signum="sat", width=0.05, rho_eps=0.01):
     """Position-controller input: law (20) with surface (17) (``kind="M"``), or the
     reconstructed law (33) with surface (32) (``kind="N"``).
 
@@ -87,10 +87,10 @@ def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
     bracket_kin = gains.k0 * (abs_rate_kin * g + abs(s_theta) * g_dot)
     P = np.array([gains.p1, gains.p2])
     Q = np.array([gains.q1, gains.q2])
+    # Mr_dot qr_dot + Mr qr_ddot = z_r_dot, zero for piecewise-constant (v_r, omega_r)
     r = (Mc_dot @ (qr_dot - K * e) + Mc @ (qr_ddot - K * e_dot)
          - (Mr_dot @ qr_dot + Mr @ qr_ddot) - bracket_kin
          - Q * s - P * switch(s, signum, width))
-    del zr_dot  # the reference velocities are piecewise constant: z_r_dot = 0 between breaks
     if derivative == "kinematic":
         return r, s, 1.0
     # exact: the bracket also holds k0 sgn(s_theta) g * (omega_c_dot - omega_r_dot) = ... * u2

@@ -99,3 +99,17 @@ def test_reference_accelerations_match_finite_differences_of_the_rates():
         # and the rates are those of the closed-form path
         np.testing.assert_allclose(rates[0, 5:-5], np.gradient(rho, t)[5:-5], atol=1e-4)
         np.testing.assert_allclose(rates[1, 5:-5], np.gradient(phi, t)[5:-5], atol=1e-4)
+
+
+@settings(max_examples=100)
+@given(radii, angles, angles, speeds, speeds)
+def test_reference_velocities_are_constant_along_12(rho, phi, theta, v, w):
+    """d/dt [M(q_r) q_r_dot] = Mdot q_r_dot + M q_r_ddot = z_r_dot = 0: the terms (20) subtracts."""
+    from polarsmc.reference import reference_accelerations, reference_rates
+
+    qd = np.array(reference_rates(rho, phi, theta, v, w), dtype=float)
+    qdd = np.array(reference_accelerations(rho, phi, theta, v, w), dtype=float)
+    m = np.array([rho, phi, theta])
+    for mat, dot in ((M_matrix, M_dot), (N_matrix, N_dot)):
+        zr_dot = dot(m, qd) @ qd + mat(*m) @ qdd
+        np.testing.assert_allclose(zr_dot, 0.0, atol=1e-8 * (1 + v * v / rho) * (1 + rho))
