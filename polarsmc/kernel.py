@@ -331,19 +331,17 @@ def _run_block(i, k_start, k_stop, n_steps, rec_every, state, par, opt, seg_t, s
         else:
             v_r, w_r = _segment_velocity(t, seg_t[i], seg_v[i], seg_w[i], n_seg[i])
         distance = math.sqrt((x - xr) ** 2 + (y - yr) ** 2)
-        mode = int(st[ST_MODE])
         # a robot whose posture the origin rule holds is not moving, whatever v says
         held = rho_c < rho_eps and (freeze or (joint and st[ST_FROZEN] != 0.0))
-        new_mode = next_mode(mode, distance, 0.0 if held else v, v_r, opt)
-        if k > 0 and new_mode != mode and opt[OPT_CTRL] == 0.0:
-            acc[i, ACC_SWITCHES] += 1.0
-        if k == 0 or new_mode != mode:
-            st[ST_MODE] = new_mode
-        mode = new_mode
-        det = 1.0
         if opt[OPT_CTRL] == 1.0:
-            mode = 3
-            st[ST_MODE] = 3.0
+            mode = 3                                  # the baseline: no supervisor
+        else:
+            mode = next_mode(int(st[ST_MODE]), distance, 0.0 if held else v, v_r, opt)
+            if k > 0 and mode != int(st[ST_MODE]):
+                acc[i, ACC_SWITCHES] += 1.0
+        st[ST_MODE] = mode
+        det = 1.0
+        if mode == 3:
             u1, u2 = kanayama_control(x, y, th, v, w, xr, yr, thr, v_r, w_r, opt)
             s1 = 0.0
             s2 = 0.0
