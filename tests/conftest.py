@@ -1,5 +1,12 @@
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# Property tests draw the same examples on every run (reproducible by construction) and
+# write no example database into the tree.
+settings.register_profile("polarsmc", derandomize=True, database=None, deadline=None,
+                          max_examples=100)
+settings.load_profile("polarsmc")
 
 from polarsmc import Disturbance, simulate, scenarios
 
