@@ -19,7 +19,7 @@ from .kinematics import M_dot, M_matrix, N_dot, N_matrix, polar_rates
 from .reference import reference_accelerations, reference_rates
 from .surfaces import surface, switch, switch_rate, tracking_errors
 
-__all__ = ["MODES", "position_law", "heading_law", "select_mode", "determinant"]
+__all__ = ["MODES", "position_law", "heading_law", "select_mode", "determinant", "g_vector"]
 
 #: Mode numbers used in results: Table I's three rows.
 MODES = {0: "position (v_r >= 0)", 1: "position (v_r < 0)", 2: "heading", 3: "baseline"}
@@ -33,7 +33,11 @@ def _rates(q_c, z_c, q_r, z_r, rho_eps):
     return qc_dot, qr_dot, qr_ddot
 
 
-def _g(q_c, e, kind, signum, width):
+def g_vector(q_c, e, kind="M", signum="sat", width=0.05):
+    """The vector g with ``s = M(q_c)(e_dot + K e) + k0 |s_theta| g`` for the surface (17)
+    (``kind="M"``; its second row negated for (32), ``kind="N"``):
+    ``g = (cos(a) sgn(rho_e) - sin(a) sgn(phi_e), sin(a) sgn(rho_e) + cos(a) sgn(phi_e))``
+    with ``a = phi_c - theta_c``.  Works on arrays of states as well as on one state."""
     c, s = np.cos(q_c[1] - q_c[2]), np.sin(q_c[1] - q_c[2])
     sr, sp = switch(e[0], signum, width), switch(e[1], signum, width)
     sign2 = 1.0 if kind == "M" else -1.0
@@ -46,7 +50,7 @@ def determinant(q_c, e, s_theta, gains, *, kind="M", signum="sat", width=0.05):
     ``g_2 = sin(phi_c - theta_c) sgn(rho_e) + cos(phi_c - theta_c) sgn(phi_e)`` for (20)
     (its negative for (33)); since ``|g_2|`` reaches ``sqrt(2)`` and ``k0 > 1``, it can vanish.
     """
-    return 1.0 + gains.k0 * np.sign(s_theta) * _g(q_c, e, kind, signum, width)[1]
+    return 1.0 + gains.k0 * np.sign(s_theta) * g_vector(q_c, e, kind, signum, width)[1]
 
 
 def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
@@ -72,7 +76,7 @@ def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
     s = surface(q_c, e, e_dot, gains, kind=kind, signum=signum, width=width)
     s_theta = e_dot[2] + gains.k3 * e[2]
     # d/dt [k0 |s_theta| g]: g and its rate along the kinematics
-    g = _g(q_c, e, kind, signum, width)
+    g = g_vector(q_c, e, kind, signum, width)
     c, sn = np.cos(q_c[1] - q_c[2]), np.sin(q_c[1] - q_c[2])
     a_dot = qc_dot[1] - qc_dot[2]
     sr, sp = switch(e[0], signum, width), switch(e[1], signum, width)

@@ -4,10 +4,17 @@ import numpy as np
 import pytest
 
 from polarsmc import Disturbance, Gains, Options, scenario, simulate
+from polarsmc.controllers import g_vector
 from polarsmc.surfaces import switch
 
 NO_DIST = Disturbance(kind="none")
 G = Gains()
+
+
+def _g(result):
+    """g of (17) along the recorded run."""
+    return g_vector((result["rho"][0], result["phi"][0], result["theta"][0]),
+                    (result["rho_e"][0], result["phi_e"][0], result["theta_e"][0]))
 
 
 def _fd(result, name):
@@ -35,10 +42,7 @@ def test_kinematic_reading_residual_is_the_dropped_term():
     omega_e_dot part of d/dt |s_theta| that this reading leaves out."""
     r = simulate(scenario(1, duration=4.0), disturbance=NO_DIST, record_interval=1e-3)
     k = slice(1, -1)
-    alpha = r["phi"][0] - r["theta"][0]
-    c, s = np.cos(alpha), np.sin(alpha)
-    sr, sp = switch(r["rho_e"][0], "sat", 0.05), switch(r["phi_e"][0], "sat", 0.05)
-    g = np.stack([c * sr - s * sp, s * sr + c * sp])
+    g = _g(r)
     # the central difference spans two control periods: average the two u2 held over them
     u2 = r["u2"][0]
     u2_mid = np.concatenate([[u2[0]], 0.5 * (u2[1:] + u2[:-1])])
@@ -75,10 +79,7 @@ def test_exact_reading_amplifies_the_disturbance():
     r = simulate(scenario(1, duration=1.0), options=Options(derivative="exact"),
                  disturbance=Disturbance(kind="clipped"), record_interval=1e-3)
     k = slice(1, -1)
-    alpha = r["phi"][0] - r["theta"][0]
-    c, s = np.cos(alpha), np.sin(alpha)
-    sr, sp = switch(r["rho_e"][0], "sat", 0.05), switch(r["phi_e"][0], "sat", 0.05)
-    g = np.stack([c * sr - s * sp, s * sr + c * sp])
+    g = _g(r)
     f = np.stack([r["f1"][0], r["f2"][0]])
     f_mid = np.concatenate([f[:, :1], 0.5 * (f[:, 1:] + f[:, :-1])], axis=1)
     effective = f_mid + G.k0 * np.sign(r["s_theta"][0]) * g * f_mid[1]
