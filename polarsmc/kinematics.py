@@ -96,10 +96,13 @@ def M_matrix(m1, m2, m3):
     return np.array([[c, -m1 * s, 0.0], [s, m1 * c, 1.0]])
 
 
+#: N is M with the first two entries of its second row negated (compare (15) and (32)).
+_N_SIGNS = np.array([[1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]])
+
+
 def N_matrix(m1, m2, m3):
     """The 2x3 matrix N of (32), the v_r < 0 counterpart of M (also ``N(q) q_dot = z``)."""
-    c, s = np.cos(m2 - m3), np.sin(m2 - m3)
-    return np.array([[c, -m1 * s, 0.0], [-s, -m1 * c, 1.0]])
+    return _N_SIGNS * M_matrix(m1, m2, m3)
 
 
 def M_dot(m, m_dot):
@@ -113,8 +116,4 @@ def M_dot(m, m_dot):
 
 def N_dot(m, m_dot):
     """Time derivative of :func:`N_matrix` along ``m(t)`` with rate ``m_dot``."""
-    m1, m2, m3 = m
-    d1, d2, d3 = m_dot
-    c, s = np.cos(m2 - m3), np.sin(m2 - m3)
-    a = d2 - d3
-    return np.array([[-s * a, -d1 * s - m1 * c * a, 0.0], [-c * a, -d1 * c + m1 * s * a, 0.0]])
+    return _N_SIGNS * M_dot(m, m_dot)
