@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 EXTRAS := test,book,dev
 
-.PHONY: venv book test bench lock lab clean
+.PHONY: venv book test bench bench-compare lock lab clean
 
 venv: $(STAMP)
 
@@ -26,6 +26,10 @@ test: book
 bench: venv
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/book.py
+
+# the simulator's speed beside another commit's: make bench-compare REV=HEAD~1
+bench-compare: venv
+	$(BIN)/python benchmarks/side_by_side.py $(REV)
 
 lock: venv
 	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev \

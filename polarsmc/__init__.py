@@ -7,12 +7,14 @@ coordinates, as a tested package.
 ['ok']
 """
 
-from .params import Disturbance, Gains, Options, Switching
+from .case import Case
+from .params import Disturbance, Gains, Options, ParameterError, Switching
 from .reference import Posture, Reference
 from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
-from .simulate import Case, SimResult, simulate
+from .result import SimResult
+from .simulate import simulate
 
-__all__ = ["Case", "Disturbance", "Gains", "Options", "Posture", "Reference", "Scenario",
-           "SimResult", "Switching", "scenario", "scenario5_toward_origin", "scenarios",
-           "simulate"]
+__all__ = ["Case", "Disturbance", "Gains", "Options", "ParameterError", "Posture",
+           "Reference", "Scenario", "SimResult", "Switching", "scenario",
+           "scenario5_toward_origin", "scenarios", "simulate"]
 __version__ = "0.1.0"

@@ -12,6 +12,8 @@ import math
 import sys
 from pathlib import Path
 
+from .params import ParameterError
+
 __all__ = ["main"]
 
 
@@ -92,7 +94,7 @@ def _parser() -> _Parser:
 def _cases(args):
     from .reference import Posture, Reference
     from .scenarios import scenario, scenarios
-    from .simulate import Case
+    from .case import Case
 
     custom = [args.vr, args.wr, args.reference, args.robot]
     if args.scenario is not None:
@@ -187,7 +189,7 @@ def main(argv=None) -> int:
     try:
         args = _parser().parse_args(argv)
         return _run(args) if args.command == "run" else _reproduce(args)
-    except (UsageError, ValueError) as exc:
+    except (UsageError, ParameterError) as exc:
         print(f"polarsmc: error: {exc}", file=sys.stderr)
         return 2
 

@@ -1,145 +1,259 @@
-"""The three sliding-mode controllers and Table I's supervisor, in plain NumPy matrix form.
+"""The three sliding-mode controllers and Table I's supervisor, compiled.
 
 * position controller for ``v_r >= 0``: surface (17), law (20);
 * position controller for ``v_r < 0``: surface (32), law (33) (garbled in the printed text;
   reconstructed as (20) with ``M`` replaced by ``N`` throughout, including the bracketed
   ``d/dt`` term, which is what the derivation (23)-(26) gives for the surface (32));
-* heading-direction controller: surface (34), law (35).
+* heading-direction controller: surface (34), law (35);
+* the supervisor of Table I, :func:`next_mode`.
 
 Each law returns the velocity-level input ``u`` of (22), ``z_dot = z_r_dot + u - f``; the
-torque follows from (19) (:func:`polarsmc.dynamics.computed_torque`).  The compiled kernel
-evaluates the same laws in scalar form; ``tests/test_kernel.py`` checks that they agree.
+torque follows from (19) (:func:`polarsmc.dynamics.computed_torque`).  These are the only
+definitions the simulator uses; the matrix form of the position law is kept apart as a test
+oracle (:mod:`polarsmc.matrix_form`), and a sympy derivation checks both
+(``tests/test_symbolic.py``).
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from .kinematics import M_dot, M_matrix, N_dot, N_matrix, polar_rates
+from .enums import Derivative, Mode
+from .kinematics import polar_rates, wrap_angle
 from .reference import reference_accelerations, reference_rates
-from .surfaces import surface, switch, switch_rate, tracking_errors
+from .surfaces import heading_surface, position_surface, sgn, switch, switch_rate, \
+    tracking_errors
 
-__all__ = ["MODES", "position_law", "heading_law", "select_mode", "determinant", "g_vector"]
+__all__ = ["MODES", "row_sign", "g_vector", "g_rate", "determinant", "position_control",
+           "heading_control", "next_mode"]
 
-#: Mode numbers used in results: Table I's three rows.
-MODES = {0: "position (v_r >= 0)", 1: "position (v_r < 0)", 2: "heading", 3: "baseline"}
-
-
-def _rates(q_c, z_c, q_r, z_r, rho_eps):
-    rho_t = max(q_c[0], rho_eps)
-    qc_dot = np.array(polar_rates(rho_t, q_c[1], q_c[2], z_c[0], z_c[1]), dtype=float)
-    qr_dot = np.array(reference_rates(*q_r, *z_r), dtype=float)
-    qr_ddot = np.array(reference_accelerations(*q_r, *z_r), dtype=float)
-    return qc_dot, qr_dot, qr_ddot
+#: Mode numbers used in results: Table I's three rows and the baseline.
+MODES = {int(m): m.label for m in Mode}
 
 
-def g_vector(q_c, e, kind="M", signum="sat", width=0.05):
-    """The vector g with ``s = M(q_c)(e_dot + K e) + k0 |s_theta| g`` for the surface (17)
-    (``kind="M"``; its second row negated for (32), ``kind="N"``):
-    ``g = (cos(a) sgn(rho_e) - sin(a) sgn(phi_e), sin(a) sgn(rho_e) + cos(a) sgn(phi_e))``
-    with ``a = phi_c - theta_c``.  Works on arrays of states as well as on one state."""
-    c, s = np.cos(q_c[1] - q_c[2]), np.sin(q_c[1] - q_c[2])
-    sr, sp = switch(e[0], signum, width), switch(e[1], signum, width)
-    sign2 = 1.0 if kind == "M" else -1.0
-    return np.array([c * sr - s * sp, sign2 * (s * sr + c * sp)])
+@njit(cache=True)
+def row_sign(mode):
+    """1 for the surface (17) (``Mode.POSITION``), -1 for (32) (``Mode.REVERSE``)."""
+    return -1.0 if mode == Mode.REVERSE else 1.0
 
 
-def determinant(q_c, e, s_theta, gains, *, kind="M", signum="sat", width=0.05):
-    """Determinant ``1 + k0 sgn(s_theta) g_2`` of the 2x2 system the ``exact`` reading solves.
+@njit(cache=True)
+def g_vector(alpha_c, sig_rho, sig_phi, sign2):
+    """The vector g with ``s = M(q_c)(e_dot + K e) + k0 |s_theta| g`` of (17) (``sign2 = 1``),
+    or of (32) (``sign2 = -1``, second row negated).
 
-    ``g_2 = sin(phi_c - theta_c) sgn(rho_e) + cos(phi_c - theta_c) sgn(phi_e)`` for (20)
-    (its negative for (33)); since ``|g_2|`` reaches ``sqrt(2)`` and ``k0 > 1``, it can vanish.
+    ``g = (cos a sgn(rho_e) - sin a sgn(phi_e), sin a sgn(rho_e) + cos a sgn(phi_e))`` with
+    ``a = phi_c - theta_c``, the signs replaced by :func:`~polarsmc.surfaces.switch` values.
+
+    Parameters
+    ----------
+    alpha_c : float
+        ``phi_c - theta_c``.
+    sig_rho, sig_phi : float
+        ``switch(rho_e)`` and ``switch(phi_e)``.
+    sign2 : float
+        :func:`row_sign` of the mode.
+
+    Returns
+    -------
+    tuple of float
+        ``(g1, g2)``.
     """
-    return 1.0 + gains.k0 * np.sign(s_theta) * g_vector(q_c, e, kind, signum, width)[1]
+    c = np.cos(alpha_c)
+    s = np.sin(alpha_c)
+    g1 = c * sig_rho - s * sig_phi
+    g2 = sign2 * (s * sig_rho + c * sig_phi)
+    return g1, g2
 
 
-def position_law(q_c, z_c, q_r, z_r, gains, *, kind="M", derivative="kinematic",
-                 signum="sat", width=0.05, rho_eps=0.01):
-    """Position-controller input: law (20) with surface (17) (``kind="M"``), or the
-    reconstructed law (33) with surface (32) (``kind="N"``).
-
-    Returns ``(u, s, det)``: the input, the surface and the determinant of the ``exact``
-    reading (``1.0`` for ``derivative="kinematic"``).  With ``derivative="exact"`` the
-    ``omega_c_dot`` inside ``d/dt |s_theta|`` is the unknown ``u2`` and the 2x2 system
-    ``(I + k0 sgn(s_theta) g e_2^T) u = r`` is solved; the disturbance, being unknown, is left out.
-    """
-    q_c = np.asarray(q_c, float)
-    q_r = np.asarray(q_r, float)
-    qc_dot, qr_dot, qr_ddot = _rates(q_c, z_c, q_r, z_r, rho_eps)
-    e = tracking_errors(q_c, q_r)
-    e_dot = qc_dot - qr_dot
-    K = np.array([gains.k1, gains.k2, gains.k3])
-    Mc, Mc_dot = (M_matrix(*q_c), M_dot(q_c, qc_dot)) if kind == "M" else \
-        (N_matrix(*q_c), N_dot(q_c, qc_dot))
-    Mr, Mr_dot = (M_matrix(*q_r), M_dot(q_r, qr_dot)) if kind == "M" else \
-        (N_matrix(*q_r), N_dot(q_r, qr_dot))
-    s = surface(q_c, e, e_dot, gains, kind=kind, signum=signum, width=width)
-    s_theta = e_dot[2] + gains.k3 * e[2]
-    # d/dt [k0 |s_theta| g]: g and its rate along the kinematics
-    g = g_vector(q_c, e, kind, signum, width)
-    c, sn = np.cos(q_c[1] - q_c[2]), np.sin(q_c[1] - q_c[2])
-    a_dot = qc_dot[1] - qc_dot[2]
-    sr, sp = switch(e[0], signum, width), switch(e[1], signum, width)
-    dsr, dsp = switch_rate(e[0], e_dot[0], signum, width), switch_rate(e[1], e_dot[1], signum, width)
-    sign2 = 1.0 if kind == "M" else -1.0
-    g_dot = np.array([
-        a_dot * (-sn * sr - c * sp) + c * dsr - sn * dsp,
-        sign2 * (a_dot * (c * sr - sn * sp) + sn * dsr + c * dsp),
-    ])
-    sgn_t = np.sign(s_theta)
-    abs_rate_kin = sgn_t * gains.k3 * e_dot[2]          # sgn(s_theta) * k3 * theta_e_dot
-    bracket_kin = gains.k0 * (abs_rate_kin * g + abs(s_theta) * g_dot)
-    P = np.array([gains.p1, gains.p2])
-    Q = np.array([gains.q1, gains.q2])
-    # Mr_dot qr_dot + Mr qr_ddot = z_r_dot, zero for piecewise-constant (v_r, omega_r)
-    r = (Mc_dot @ (qr_dot - K * e) + Mc @ (qr_ddot - K * e_dot)
-         - (Mr_dot @ qr_dot + Mr @ qr_ddot) - bracket_kin
-         - Q * s - P * switch(s, signum, width))
-    if derivative == "kinematic":
-        return r, s, 1.0
-    # exact: the bracket also holds k0 sgn(s_theta) g * (omega_c_dot - omega_r_dot) = ... * u2
-    A = np.eye(2) + gains.k0 * sgn_t * np.outer(g, [0.0, 1.0])
-    det = float(np.linalg.det(A))
-    return np.linalg.solve(A, r), s, det
+@njit(cache=True)
+def g_rate(alpha_c, alpha_c_dot, sig_rho, sig_phi, dsig_rho, dsig_phi, sign2):
+    """Rate of :func:`g_vector` along the kinematics; returns ``(g1_dot, g2_dot)``."""
+    c = np.cos(alpha_c)
+    s = np.sin(alpha_c)
+    g1_dot = alpha_c_dot * (-s * sig_rho - c * sig_phi) + c * dsig_rho - s * dsig_phi
+    g2_dot = sign2 * (alpha_c_dot * (c * sig_rho - s * sig_phi) + s * dsig_rho
+                      + c * dsig_phi)
+    return g1_dot, g2_dot
 
 
-def heading_law(q_c, z_c, q_r, z_r, gains, *, signum="sat", width=0.05, brake=False):
-    """Heading-direction controller: surface (34), law (35).  Returns ``(u, s)``.
+@njit(cache=True)
+def determinant(k0, s_theta, g2):
+    """``D = 1 + k0 sgn(s_theta) g2``, determinant of ``I + k0 sgn(s_theta) g e_2^T``.
 
-    ``brake=True``: ``u1 = -q1 (v_c - v_r) - p1 sat(v_c - v_r)`` instead of (35)'s ``u1 = 0``
-    (see :class:`~polarsmc.params.Switching`).
-    """
-    e_theta = tracking_errors(q_c, q_r)[2]
-    e_theta_dot = z_c[1] - z_r[1]
-    s_theta = e_theta_dot + gains.k3_heading * e_theta
-    u2 = (-gains.k3_heading * e_theta_dot - gains.q2 * s_theta
-          - gains.p2 * switch(s_theta, signum, width))
-    u1 = 0.0
-    if brake:
-        s_v = z_c[0] - z_r[0]
-        u1 = -gains.q1 * s_v - gains.p1 * switch(s_v, signum, width)
-    return np.array([u1, u2]), np.array([0.0, s_theta])
-
-
-def select_mode(mode, distance, v_c, v_r, switching):
-    """Table I with the hysteresis of :class:`~polarsmc.params.Switching`.
-
-    ``mode`` is the current mode (0, 1: position controllers; 2: heading), ``distance`` the
-    planar distance to the reference.  Returns the next mode.
+    The exact reading of (20)/(33) solves that 2x2 system for ``u``; since ``|g2|`` reaches
+    ``sqrt(2)`` and ``k0 > 1``, ``D`` can vanish.
 
     Examples
     --------
-    >>> from polarsmc.params import Switching
-    >>> sw = Switching()
-    >>> select_mode(0, 0.01, 0.0, 0.0, sw), select_mode(2, 0.2, 0.0, 0.0, sw)
-    (2, 2)
-    >>> select_mode(2, 0.5, 0.0, 0.0, sw), select_mode(0, 1.0, 0.0, -1.0, sw)
-    (0, 1)
+    >>> round(determinant(1.1, -1.0, 2 ** 0.5), 6)
+    -0.555635
     """
-    position = 1 if (v_r < 0.0 and switching.n_surface) else 0
-    still = abs(v_r) <= switching.still_speed
-    if mode == 2:
-        return 2 if (still and distance <= switching.exit_distance) else position
-    if still and distance < switching.enter_distance and abs(v_c) < switching.enter_speed:
-        return 2
+    return 1.0 + k0 * sgn(s_theta) * g2
+
+
+@njit(cache=True)
+def position_control(rho_c, phi_c, theta_c, v_c, omega_c, rho_r, phi_r, theta_r, v_r,
+                     omega_r, gains, opt, mode):
+    """Law (20) with surface (17) (``Mode.POSITION``) or law (33) with (32) (``Mode.REVERSE``).
+
+    Parameters
+    ----------
+    rho_c, phi_c, theta_c, v_c, omega_c : float
+        Robot posture and velocities.
+    rho_r, phi_r, theta_r, v_r, omega_r : float
+        Reference posture (``rho_r > 0``) and velocities.
+    gains : LawGains
+        Controller gains.
+    opt : KernelOptions
+        Uses ``signum``, ``width``, ``rho_eps`` and ``derivative``.
+    mode : int
+        :class:`~polarsmc.enums.Mode`: ``POSITION`` or ``REVERSE``.
+
+    Returns
+    -------
+    tuple of float
+        ``(u1, u2, s1, s2, s_theta, det)``; ``det`` is the exact reading's determinant
+        (1.0 in the kinematic reading, which does not solve a system).
+    """
+    k0 = gains.k0
+    k1 = gains.k1
+    k2 = gains.k2
+    k3 = gains.k3
+    signum = opt.signum
+    width = opt.width
+    sg = row_sign(mode)
+
+    # robot rates (11), with rho replaced by max(rho, rho_eps) where it divides
+    alpha_c = phi_c - theta_c
+    c = np.cos(alpha_c)
+    s = np.sin(alpha_c)
+    rho_c_dot, phi_c_dot, theta_c_dot = polar_rates(max(rho_c, opt.rho_eps), phi_c,
+                                                    theta_c, v_c, omega_c)
+    alpha_c_dot = phi_c_dot - theta_c_dot
+
+    # reference rates (12) and accelerations
+    rho_r_dot, phi_r_dot, theta_r_dot = reference_rates(rho_r, phi_r, theta_r, v_r, omega_r)
+    rho_r_ddot, phi_r_ddot, theta_r_ddot = reference_accelerations(rho_r, phi_r, theta_r,
+                                                                   v_r, omega_r)
+
+    # tracking errors (13) and their rates
+    rho_e, phi_e, theta_e = tracking_errors(rho_c, phi_c, theta_c, rho_r, phi_r, theta_r)
+    rho_e_dot = rho_c_dot - rho_r_dot
+    phi_e_dot = phi_c_dot - phi_r_dot
+    theta_e_dot = theta_c_dot - theta_r_dot
+
+    # surface (17) / (32)
+    s1, s2, s_theta = position_surface(rho_c, alpha_c, rho_e, phi_e, theta_e, rho_e_dot,
+                                       phi_e_dot, theta_e_dot, gains, signum, width, sg)
+    abs_st = abs(s_theta)
+
+    # d/dt [k0 |s_theta| g] along the kinematics
+    sig_rho = switch(rho_e, signum, width)
+    sig_phi = switch(phi_e, signum, width)
+    g1, g2 = g_vector(alpha_c, sig_rho, sig_phi, sg)
+    dsig_rho = switch_rate(rho_e, rho_e_dot, signum, width)
+    dsig_phi = switch_rate(phi_e, phi_e_dot, signum, width)
+    g1_dot, g2_dot = g_rate(alpha_c, alpha_c_dot, sig_rho, sig_phi, dsig_rho, dsig_phi, sg)
+    sgn_st = sgn(s_theta)
+    abs_st_dot_kin = sgn_st * k3 * theta_e_dot   # d|s_theta|/dt without omega_e_dot
+    bracket1 = k0 * (abs_st_dot_kin * g1 + abs_st * g1_dot)
+    bracket2 = k0 * (abs_st_dot_kin * g2 + abs_st * g2_dot)
+
+    # Mdot_c (qr_dot - K e) + M_c (qr_ddot - K e_dot); the M_r terms sum to z_r_dot = 0;
+    # the theta column of Mdot_c is zero, that of M_c is (0, 1)
+    w1 = rho_r_dot - k1 * rho_e
+    w2 = phi_r_dot - k2 * phi_e
+    y1 = rho_r_ddot - k1 * rho_e_dot
+    y2 = phi_r_ddot - k2 * phi_e_dot
+    y3 = theta_r_ddot - k3 * theta_e_dot
+    m11_dot = -s * alpha_c_dot
+    m12_dot = -rho_c_dot * s - rho_c * c * alpha_c_dot
+    m21_dot = sg * c * alpha_c_dot
+    m22_dot = sg * (rho_c_dot * c - rho_c * s * alpha_c_dot)
+    r1 = m11_dot * w1 + m12_dot * w2 + c * y1 - rho_c * s * y2
+    r2 = m21_dot * w1 + m22_dot * w2 + sg * (s * y1 + rho_c * c * y2) + y3
+    r1 = r1 - bracket1 - gains.q1 * s1 - gains.p1 * switch(s1, signum, width)
+    r2 = r2 - bracket2 - gains.q2 * s2 - gains.p2 * switch(s2, signum, width)
+
+    if opt.derivative == Derivative.KINEMATIC:
+        return r1, r2, s1, s2, s_theta, 1.0
+    # exact reading: the bracket also holds k0 sgn(s_theta) g (omega_c_dot - omega_r_dot),
+    # that is k0 sgn(s_theta) g u2: solve (I + k0 sgn(s_theta) g e_2^T) u = r
+    det = determinant(k0, s_theta, g2)
+    u2 = r2 / det
+    u1 = r1 - k0 * sgn_st * g1 * u2
+    return u1, u2, s1, s2, s_theta, det
+
+
+@njit(cache=True)
+def heading_control(theta_c, v_c, omega_c, theta_r, v_r, omega_r, gains, opt):
+    """Law (35) with surface (34).
+
+    ``u1 = 0`` as in (35), or, with ``opt.brake``, ``-q1 (v_c - v_r) - p1 sat(v_c - v_r)``,
+    the same sliding law applied to ``s_v = v_c - v_r``.
+
+    Parameters
+    ----------
+    theta_c, v_c, omega_c : float
+        Robot heading and velocities.
+    theta_r, v_r, omega_r : float
+        Reference heading and velocities.
+    gains : LawGains
+        Uses ``k3_heading, q1, q2, p1, p2``.
+    opt : KernelOptions
+        Uses ``brake``, ``signum`` and ``width``.
+
+    Returns
+    -------
+    tuple of float
+        ``(u1, u2, s_theta)``.
+    """
+    k3h = gains.k3_heading
+    u1 = 0.0
+    if opt.brake:
+        s_v = v_c - v_r
+        u1 = -gains.q1 * s_v - gains.p1 * switch(s_v, opt.signum, opt.width)
+    theta_e = wrap_angle(theta_c - theta_r)        # third error of (13)
+    theta_e_dot = omega_c - omega_r
+    s_theta = heading_surface(theta_e, theta_e_dot, k3h)
+    u2 = (-k3h * theta_e_dot - gains.q2 * s_theta
+          - gains.p2 * switch(s_theta, opt.signum, opt.width))
+    return u1, u2, s_theta
+
+
+@njit(cache=True)
+def next_mode(mode, distance, v_c, v_r, opt):
+    """Table I with hysteresis: the supervisor's next mode.
+
+    The heading mode is entered when the reference is still (``|v_r| <= still_speed``), the
+    robot within ``enter_distance`` of it and slower than ``enter_speed``; it is left when
+    the reference moves or the distance exceeds ``exit_distance``.  The position mode is
+    ``REVERSE`` (the N-surface) for ``v_r < 0`` when ``opt.n_surface``.
+
+    Parameters
+    ----------
+    mode : int
+        Current :class:`~polarsmc.enums.Mode`.
+    distance : float
+        Planar distance from robot to reference (m).
+    v_c, v_r : float
+        Robot and reference speeds (m/s).
+    opt : KernelOptions
+        Uses the supervisor thresholds and ``n_surface``.
+
+    Returns
+    -------
+    int
+        The next mode.
+    """
+    position = Mode.REVERSE.value if (v_r < 0.0 and opt.n_surface) else Mode.POSITION.value
+    still = abs(v_r) <= opt.still_speed
+    if mode == Mode.HEADING:
+        if still and distance <= opt.exit_distance:
+            return Mode.HEADING.value
+        return position
+    if still and distance < opt.enter_distance and abs(v_c) < opt.enter_speed:
+        return Mode.HEADING.value
     return position

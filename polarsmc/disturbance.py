@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .params import Disturbance
+from . import params
 
-__all__ = ["Disturbance", "streams", "fill"]
+__all__ = ["streams", "fill"]
 
 
 def streams(seed_sequences) -> list[np.random.Generator]:
@@ -19,7 +19,7 @@ def streams(seed_sequences) -> list[np.random.Generator]:
     return [np.random.Generator(np.random.PCG64(s)) for s in seed_sequences]
 
 
-def fill(out: np.ndarray, gens, m: int, disturbance: Disturbance) -> None:
+def fill(out: np.ndarray, gens, m: int, disturbance: params.Disturbance) -> None:
     """Write the next ``m`` control periods of every run into ``out[:, :m, :]``.
 
     Gaussian draws have mean 0 and variance ``disturbance.variance``; ``"clipped"`` clips them
@@ -27,6 +27,7 @@ def fill(out: np.ndarray, gens, m: int, disturbance: Disturbance) -> None:
 
     Examples
     --------
+    >>> from polarsmc import Disturbance
     >>> out = np.zeros((1, 4, 2))
     >>> fill(out, streams([np.random.SeedSequence(0)]), 4, Disturbance(kind="clipped"))
     >>> bool(np.abs(out).max() <= 0.5)

@@ -19,14 +19,40 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .params import _coerce, _nonneg, check_positive
+from .params import _coerce, check_nonnegative, check_positive
 
 __all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_plant", "wheel_torques"]
 
 
 @dataclass(frozen=True)
 class Robot:
-    """Physical parameters of the differential-drive robot (SI units)."""
+    """Physical parameters of the differential-drive robot (SI units).
+
+    Each field is checked on construction; a bad value raises
+    :class:`polarsmc.params.ParameterError` (a :class:`ValueError`) naming it.
+
+    Parameters
+    ----------
+    m : float
+        Mass (kg, > 0).
+    I_c : float
+        Yaw inertia about the centre of mass (kg m^2, > 0).
+    r : float
+        Wheel radius (m, > 0).
+    b : float
+        Half the axle length: the wheels are at ``+-b`` from the axle midpoint (m, > 0).
+    d : float
+        Distance of the centre of mass ahead of the axle midpoint (m, >= 0).
+
+    Examples
+    --------
+    >>> Robot().I0
+    0.525
+    >>> Robot(m=0.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.params.ParameterError: m must be > 0, got 0.0
+    """
 
     m: float = 10.0      # mass, kg
     I_c: float = 0.5     # yaw inertia about the centre of mass, kg m^2
@@ -36,7 +62,7 @@ class Robot:
 
     def __post_init__(self):
         _coerce(self, {"m": check_positive, "I_c": check_positive, "r": check_positive,
-                       "b": check_positive, "d": _nonneg})
+                       "b": check_positive, "d": check_nonnegative})
 
     @property
     def I0(self) -> float:
@@ -59,13 +85,47 @@ def F_vector(z, robot: Robot) -> np.ndarray:
 
 
 def computed_torque(z, zr_dot, u, robot: Robot) -> np.ndarray:
-    """Computed-torque law (19): ``tau = H z_r_dot + F(q, z) + H u``."""
+    """Computed-torque law (19): ``tau = H z_r_dot + F(q, z) + H u``.
+
+    Parameters
+    ----------
+    z : array_like
+        Velocities ``(v, omega)``.
+    zr_dot : array_like
+        Reference accelerations.
+    u : array_like
+        Velocity-level input of (22).
+    robot : Robot
+        Physical parameters.
+
+    Returns
+    -------
+    ndarray
+        Wheel torques ``(tau_l, tau_r)`` (N m).
+    """
     H = H_matrix(robot)
     return H @ np.asarray(zr_dot, float) + F_vector(z, robot) + H @ np.asarray(u, float)
 
 
 def torque_plant(z, tau, f, robot: Robot) -> np.ndarray:
-    """``z_dot`` of the disturbed dynamics (18), ``H z_dot + F + tau_d = tau``, ``tau_d = H f``."""
+    """``z_dot`` of the disturbed dynamics (18), ``H z_dot + F + tau_d = tau``, ``tau_d = H f``.
+
+    Parameters
+    ----------
+    z : array_like
+        Velocities ``(v, omega)``.
+    tau : array_like
+        Wheel torques (N m).
+    f : array_like
+        Disturbance of Assumption 1 (an acceleration, since ``tau_d = H f``).
+    robot : Robot
+        Physical parameters.
+
+    Returns
+    -------
+    ndarray
+        ``(v_dot, omega_dot)``.
+    """
     H = H_matrix(robot)
     return np.linalg.solve(H, np.asarray(tau, float) - F_vector(z, robot) - H @ np.asarray(f, float))
 
@@ -73,8 +133,22 @@ def torque_plant(z, tau, f, robot: Robot) -> np.ndarray:
 def wheel_torques(result, run: int = 0, robot: Robot | None = None) -> np.ndarray:
     """Wheel torques ``(tau_l, tau_r)`` that (19) applies along a recorded run.
 
-    Returns an array of shape (n_time, 2).  The reference velocities are piecewise
-    constant, so ``z_r_dot = 0`` between their breaks.
+    The reference velocities are piecewise constant, so ``z_r_dot = 0`` between their
+    breaks.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    robot : Robot, optional
+        Physical parameters; default :class:`Robot`.
+
+    Returns
+    -------
+    ndarray, shape (n_time, 2)
+        Torques (N m).
     """
     robot = Robot() if robot is None else robot
     H = H_matrix(robot)

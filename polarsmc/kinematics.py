@@ -1,14 +1,15 @@
 """Unicycle kinematics in Cartesian (10) and polar (11) coordinates, and the matrices M, N.
 
-Every function here is a pure function of its arguments, written with scalar-friendly
-NumPy operations so that it works on floats and on arrays alike.  The compiled simulator
-(:mod:`polarsmc.kernel`) re-implements the same formulas in scalar form and is tested
-against these.
+The rates and the angle wrap are compiled with numba and are the only definitions of these
+formulas: the simulator's loop, the laws, the tests and the book all call them (a numba
+function is callable from Python too).  ``M``, ``N`` and their rates are the matrix form
+used by the test oracle :mod:`polarsmc.matrix_form` and by the book's derivations.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = [
     "wrap_angle",
@@ -23,11 +24,21 @@ __all__ = [
 ]
 
 
+@njit(cache=True)
 def wrap_angle(a):
     """Wrap an angle (rad) into the half-open interval (-pi, pi].
 
-    The project's one angle-wrapping helper; the compiled kernel compiles this same
-    function with numba.
+    The project's one angle-wrapping helper, compiled; it takes a float or an array.
+
+    Parameters
+    ----------
+    a : float or ndarray
+        Angle(s) in rad.
+
+    Returns
+    -------
+    float or ndarray
+        ``a`` plus the multiple of 2 pi that puts it in (-pi, pi].
 
     Examples
     --------
@@ -43,19 +54,43 @@ def wrap_angle(a):
     return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
 
 
+@njit(cache=True)
 def cartesian_rates(x, y, theta, v, omega):
     """Unicycle kinematics in Cartesian coordinates, equation (10).
 
-    Returns ``(x_dot, y_dot, theta_dot)``.  The position does not enter; ``x`` and ``y``
-    are accepted so that the signature matches :func:`polar_rates`.
+    Parameters
+    ----------
+    x, y : float
+        Position (m); they do not enter, and are accepted so that the signature matches
+        :func:`polar_rates`.
+    theta : float
+        Heading (rad).
+    v, omega : float
+        Linear (m/s) and angular (rad/s) velocity.
+
+    Returns
+    -------
+    tuple of float
+        ``(x_dot, y_dot, theta_dot)``.
     """
-    return v * np.cos(theta), v * np.sin(theta), omega + 0.0 * (x + y)
+    return v * np.cos(theta), v * np.sin(theta), omega
 
 
+@njit(cache=True)
 def polar_rates(rho, phi, theta, v, omega):
-    """Unicycle kinematics in polar coordinates, equation (11).
+    """Unicycle kinematics in polar coordinates, equation (11) (and (12) for the reference).
 
-    Returns ``(rho_dot, phi_dot, theta_dot)``; singular at ``rho = 0``.
+    Parameters
+    ----------
+    rho, phi, theta : float
+        Posture: distance from the origin (m), polar angle and heading (rad); ``rho > 0``.
+    v, omega : float
+        Linear (m/s) and angular (rad/s) velocity.
+
+    Returns
+    -------
+    tuple of float
+        ``(rho_dot, phi_dot, theta_dot)``; singular at ``rho = 0``.
 
     Examples
     --------
@@ -84,25 +119,34 @@ def cartesian_to_polar(x, y, theta, phi_prev=None):
     rho = np.hypot(x, y)
     phi = np.arctan2(y, x)
     ref = theta if phi_prev is None else phi_prev
-    phi = np.where(rho > 0.0, ref + wrap_angle(phi - ref), ref)
+    phi = np.where(rho > 0.0, ref + wrap_angle(np.asarray(phi - ref, dtype=float)), ref)
     if np.ndim(phi) == 0:
         phi = float(phi)
     return rho, phi, theta
 
 
 def M_matrix(m1, m2, m3):
-    """The 2x3 matrix M of (15)-(16), for which ``M(q) q_dot = z``."""
-    c, s = np.cos(m2 - m3), np.sin(m2 - m3)
-    return np.array([[c, -m1 * s, 0.0], [s, m1 * c, 1.0]])
+    """The 2x3 matrix M of (15)-(16), for which ``M(q) q_dot = z``.
+
+    With array arguments the result has shape ``(2, 3) + shape``.
+    """
+    m1, c, s = np.broadcast_arrays(*(np.asarray(x, float) for x in
+                                     (m1, np.cos(m2 - m3), np.sin(m2 - m3))))
+    return np.array([[c, -m1 * s, np.zeros_like(c)], [s, m1 * c, np.ones_like(c)]])
 
 
 #: N is M with the first two entries of its second row negated (compare (15) and (32)).
 _N_SIGNS = np.array([[1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]])
 
 
+def _signs(a):
+    return _N_SIGNS.reshape((2, 3) + (1,) * (np.ndim(a) - 2))
+
+
 def N_matrix(m1, m2, m3):
     """The 2x3 matrix N of (32), the v_r < 0 counterpart of M (also ``N(q) q_dot = z``)."""
-    return _N_SIGNS * M_matrix(m1, m2, m3)
+    M = M_matrix(m1, m2, m3)
+    return _signs(M) * M
 
 
 def M_dot(m, m_dot):
@@ -116,4 +160,5 @@ def M_dot(m, m_dot):
 
 def N_dot(m, m_dot):
     """Time derivative of :func:`N_matrix` along ``m(t)`` with rate ``m_dot``."""
-    return _N_SIGNS * M_dot(m, m_dot)
+    Md = M_dot(m, m_dot)
+    return _signs(Md) * Md

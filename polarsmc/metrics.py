@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from . import kernel as K
 
 __all__ = ["summary_records", "settling_time", "total_variation", "converged"]
 
@@ -18,7 +17,16 @@ def _settle(last_unsettled, t_end, status):
 
 
 def summary_records(result) -> list[dict]:
-    """One dict per run.
+    """One dict of metrics per run.
+
+    Parameters
+    ----------
+    result : SimResult
+        Any result, recorded or summary only.
+
+    Returns
+    -------
+    list of dict
 
     Keys: ``run``, ``label``, ``status``, ``t_end``; final ``position_error`` (planar distance
     to the reference, m), ``rho_e``, ``phi_e``, ``heading_error`` (theta_e wrapped to
@@ -33,42 +41,55 @@ def summary_records(result) -> list[dict]:
     """
     rows = []
     for i in range(result.n_runs):
-        a = result.acc[i]
-        f = result.final[i]
+        a = result.tally[i]
         status = result.status[i]
         t_end = float(result.t_end[i])
+        final = {name: float(result.final[i, j]) for j, name in enumerate(result.names)}
         rows.append({
             "run": i,
             "label": result.labels[i],
             "status": status,
             "t_end": t_end,
-            "position_error": float(f[K.SIG["distance"]]),
-            "rho_e": float(f[K.SIG["rho_e"]]),
-            "phi_e": float(f[K.SIG["phi_e"]]),
-            "heading_error": float(f[K.SIG["theta_e"]]),
-            "final_v": float(f[K.SIG["v"]]),
-            "final_omega": float(f[K.SIG["omega"]]),
-            "final_mode": int(f[K.SIG["mode"]]) if np.isfinite(f[K.SIG["mode"]]) else -1,
-            "peak_position_error": float(a[K.ACC_PEAK_D]),
-            "peak_heading_error": float(a[K.ACC_PEAK_H]),
-            "settling_time": _settle(a[K.ACC_UNSETTLED_D], t_end, status),
-            "heading_settling_time": _settle(a[K.ACC_UNSETTLED_H], t_end, status),
-            "iae": float(a[K.ACC_IAE]),
-            "ise": float(a[K.ACC_ISE]),
-            "effort": float(a[K.ACC_EFFORT]),
-            "tv_v": float(a[K.ACC_TV_V]),
-            "tv_omega": float(a[K.ACC_TV_W]),
-            "peak_u1": float(a[K.ACC_PEAK_U1]),
-            "peak_u2": float(a[K.ACC_PEAK_U2]),
-            "mode_switches": int(a[K.ACC_SWITCHES]),
-            "time_heading_mode": float(a[K.ACC_T_HEADING]),
-            "min_det": float(a[K.ACC_MIN_DET]),
+            "position_error": final["distance"],
+            "rho_e": final["rho_e"],
+            "phi_e": final["phi_e"],
+            "heading_error": final["theta_e"],
+            "final_v": final["v"],
+            "final_omega": final["omega"],
+            "final_mode": int(final["mode"]) if math.isfinite(final["mode"]) else -1,
+            "peak_position_error": float(a["peak_distance"]),
+            "peak_heading_error": float(a["peak_heading"]),
+            "settling_time": _settle(a["unsettled_distance"], t_end, status),
+            "heading_settling_time": _settle(a["unsettled_heading"], t_end, status),
+            "iae": float(a["iae"]),
+            "ise": float(a["ise"]),
+            "effort": float(a["effort"]),
+            "tv_v": float(a["tv_v"]),
+            "tv_omega": float(a["tv_omega"]),
+            "peak_u1": float(a["peak_u1"]),
+            "peak_u2": float(a["peak_u2"]),
+            "mode_switches": int(a["switches"]),
+            "time_heading_mode": float(a["time_heading"]),
+            "min_det": float(a["min_det"]),
         })
     return rows
 
 
 def settling_time(time, signal, tol):
     """First instant after which ``|signal|`` stays at or below ``tol``; NaN if it never does.
+
+    Parameters
+    ----------
+    time : array_like
+        Instants (s).
+    signal : array_like
+        Values at those instants.
+    tol : float
+        Tolerance.
+
+    Returns
+    -------
+    float
 
     Examples
     --------
@@ -84,7 +105,17 @@ def settling_time(time, signal, tol):
 
 
 def total_variation(signal) -> float:
-    """Sum of ``|x[k+1] - x[k]|``: the chattering index of a sampled input."""
+    """Sum of ``|x[k+1] - x[k]|``: the chattering index of a sampled input.
+
+    Parameters
+    ----------
+    signal : array_like
+        Samples.
+
+    Returns
+    -------
+    float
+    """
     x = np.asarray(signal, dtype=float)
     return float(np.abs(np.diff(x)).sum())
 
@@ -92,8 +123,19 @@ def total_variation(signal) -> float:
 def converged(summary, distance: float = 0.05, heading: float = 0.02):
     """Which runs of a summary ended ``ok`` within ``distance`` (m) and ``heading`` (rad).
 
-    ``summary`` is :meth:`SimResult.summary` (a DataFrame, giving a boolean Series) or
-    :meth:`SimResult.summary_records` (a list of dicts, giving a boolean array).
+    Parameters
+    ----------
+    summary : DataFrame or list of dict
+        :meth:`SimResult.summary` or :meth:`SimResult.summary_records`.
+    distance : float
+        Largest final distance (m).
+    heading : float
+        Largest final ``|theta_e|`` (rad).
+
+    Returns
+    -------
+    Series or ndarray of bool
+        A boolean Series for a DataFrame, an array for a list.
 
     Examples
     --------

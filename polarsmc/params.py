@@ -1,50 +1,177 @@
 """Frozen, validated parameter sets: controller gains, switching rule, disturbance, options.
 
-Each dataclass checks its fields once, in ``__post_init__``, and raises :class:`ValueError`
-naming the parameter and the rule it breaks.  Defaults are the paper's (Section IV) where the
-paper gives a value and a documented choice of ours where it does not.
+Each dataclass checks its fields once, in ``__post_init__``, and raises
+:class:`ParameterError` (a :class:`ValueError`) naming the parameter and the rule it breaks.
+Defaults are the paper's (Section IV) where the paper gives a value and a documented choice of
+ours where it does not.
+
+The checks are strict about types: a number is a Python or NumPy integer or float (not a
+string, not a bool), an integer is a Python or NumPy integer (not a bool, not a float with a
+whole value), a flag is ``True`` or ``False`` (Python or NumPy), and a choice is one of the
+listed strings.  Messages quote the offending value through :func:`show`, which keeps them
+short whatever was passed.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
-__all__ = ["Gains", "Switching", "Disturbance", "Options", "Kanayama", "check_finite",
-           "check_positive"]
+import numpy as np
+
+__all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
+           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "DISTURBANCE_KINDS",
+           "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool",
+           "check_choice"]
+
+
+class ParameterError(ValueError):
+    """Invalid input to polarsmc; the message names the parameter and the rule.
+
+    A subclass of :class:`ValueError`, so ``except ValueError`` still catches it.
+
+    Examples
+    --------
+    >>> issubclass(ParameterError, ValueError)
+    True
+    """
+
+
+SHOW_LIMIT = 60
+
+
+def show(value, limit: int = SHOW_LIMIT) -> str:
+    """``repr(value)`` cut to at most ``limit`` characters (ending in ``"..."`` when cut).
+
+    Error messages quote values through this, so that a huge argument (a long list, a large
+    array) does not produce a huge message.
+
+    Examples
+    --------
+    >>> show(0.5)
+    '0.5'
+    >>> s = show(list(range(1000)))
+    >>> len(s), s[-3:]
+    (60, '...')
+    """
+    try:
+        text = repr(value)
+    except Exception:  # a broken __repr__ must not hide the validation error
+        text = f"<{type(value).__name__} object>"
+    if len(text) > limit:
+        text = text[:max(limit - 3, 0)] + "..."
+    return text
+
+
+def _is_real(value) -> bool:
+    """Python/NumPy integer or floating scalar; not bool, str, bytes, arrays or containers."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def _type_note(value) -> str:
+    return f"{type(value).__name__} {show(value)}"
 
 
 def check_finite(name: str, value) -> float:
-    """Return ``float(value)`` or raise ``ValueError`` if it is not a finite number."""
+    """Return ``float(value)`` or raise :class:`ParameterError` unless it is a finite number.
+
+    A number is a Python ``int``/``float`` or a NumPy integer/floating scalar
+    (:class:`numbers.Real`); ``bool``, ``numpy.bool_``, ``str`` and ``bytes`` are rejected,
+    even when ``float()`` would accept them.
+
+    Examples
+    --------
+    >>> check_finite("x", 2)
+    2.0
+    >>> check_finite("x", "2")
+    Traceback (most recent call last):
+    ...
+    polarsmc.params.ParameterError: x must be a finite number, got str '2'
+    """
+    if not _is_real(value):
+        raise ParameterError(f"{name} must be a finite number, got {_type_note(value)}")
     try:
         x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"{name} must be a finite number, got {show(value)}") from None
     if not math.isfinite(x):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
+        raise ParameterError(f"{name} must be a finite number, got {show(value)}")
     return x
 
 
 def check_positive(name: str, value) -> float:
-    """Return ``float(value)`` or raise ``ValueError`` unless it is finite and > 0."""
+    """Return ``float(value)`` or raise :class:`ParameterError` unless it is finite and > 0."""
     x = check_finite(name, value)
     if not x > 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
+        raise ParameterError(f"{name} must be > 0, got {show(value)}")
     return x
 
 
+def check_nonnegative(name: str, value) -> float:
+    """Return ``float(value)`` or raise :class:`ParameterError` unless it is finite and >= 0."""
+    x = check_finite(name, value)
+    if x < 0.0:
+        raise ParameterError(f"{name} must be >= 0, got {show(value)}")
+    return x
+
+
+_nonneg = check_nonnegative  # the name older modules import
+
+
+def check_int(name: str, value, lo: int | None = None, hi: int | None = None) -> int:
+    """Return ``int(value)`` or raise :class:`ParameterError` unless it is an integer in
+    ``[lo, hi]`` (a bound of ``None`` is no bound).
+
+    Python ``int`` and NumPy integer scalars are accepted; ``bool``, ``numpy.bool_``, floats
+    (even ``2.0``) and strings are not.
+
+    Examples
+    --------
+    >>> check_int("n", 3, 1, 10)
+    3
+    >>> check_int("n", 0, 1, 10)
+    Traceback (most recent call last):
+    ...
+    polarsmc.params.ParameterError: n must be an integer >= 1 and <= 10, got 0
+    """
+    bounds = [f"{op} {b}" for op, b in ((">=", lo), ("<=", hi)) if b is not None]
+    rule = " ".join(["an integer", " and ".join(bounds)]).rstrip()
+    message = f"{name} must be {rule}, got {show(value)}"
+    if not isinstance(value, numbers.Integral) or isinstance(value, (bool, np.bool_)):
+        raise ParameterError(message)
+    n = int(value)
+    if (lo is not None and n < lo) or (hi is not None and n > hi):
+        raise ParameterError(message)
+    return n
+
+
+def check_bool(name: str, value) -> bool:
+    """Return ``bool(value)`` or raise :class:`ParameterError` unless it is ``True`` or
+    ``False`` (a Python ``bool`` or a ``numpy.bool_``; not ``0``/``1``, not a string).
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterError(f"{name} must be True or False, got {show(value)}")
+    return bool(value)
+
+
+def check_choice(name: str, value, allowed: tuple[str, ...]) -> str:
+    """Return ``value`` or raise :class:`ParameterError` unless it is one of the strings
+    ``allowed`` (anything that is not a string, hashable or not, is rejected).
+    """
+    if not isinstance(value, str) or value not in allowed:
+        raise ParameterError(f"{name} must be one of {allowed}, got {show(value)}")
+    return value
+
+
 def _coerce(obj, checks):
+    """Replace each field of the frozen dataclass ``obj`` named in ``checks`` by
+    ``checks[name](name, value)``."""
     for f in fields(obj):
         rule = checks.get(f.name)
         if rule is not None:
             object.__setattr__(obj, f.name, rule(f.name, getattr(obj, f.name)))
-
-
-def _nonneg(name, value):
-    x = check_finite(name, value)
-    if x < 0.0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -64,7 +191,8 @@ class Gains:
     p1, p2 : float
         Diagonal of ``P = P0 + Pf > 0``.
     fm1, fm2 : float
-        Disturbance bounds ``f_mi`` of Assumption 1 (``Pf``); ``eta_i = p_i - f_mi`` is ``P0``.
+        Disturbance bounds ``f_mi >= 0`` of Assumption 1 (``Pf``); ``eta_i = p_i - f_mi`` is
+        ``P0``, which Theorem 1 needs > 0, so ``fm1 < p1`` and ``fm2 < p2`` are required.
 
     Examples
     --------
@@ -73,7 +201,11 @@ class Gains:
     >>> Gains(k0=0.9)
     Traceback (most recent call last):
     ...
-    ValueError: k0 must be > 1 (the surface (17) requires it), got 0.9
+    polarsmc.params.ParameterError: k0 must be > 1 (the surface (17) requires it), got 0.9
+    >>> Gains(fm1=2.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.params.ParameterError: fm1 must be < p1 (eta_1 = p1 - fm1 > 0, Theorem 1), got fm1=2.0 >= p1=1.0
     """
 
     k0: float = 1.1
@@ -91,11 +223,18 @@ class Gains:
     def __post_init__(self):
         k0 = check_finite("k0", self.k0)
         if not k0 > 1.0:
-            raise ValueError(f"k0 must be > 1 (the surface (17) requires it), got {self.k0!r}")
+            raise ParameterError(
+                f"k0 must be > 1 (the surface (17) requires it), got {show(self.k0)}")
         object.__setattr__(self, "k0", k0)
         pos = {n: check_positive for n in ("k1", "k2", "k3", "k3_heading", "q1", "q2", "p1", "p2")}
-        pos.update(fm1=_nonneg, fm2=_nonneg)
+        pos.update(fm1=check_nonnegative, fm2=check_nonnegative)
         _coerce(self, pos)
+        for i in (1, 2):
+            fm, p = getattr(self, f"fm{i}"), getattr(self, f"p{i}")
+            if not fm < p:
+                raise ParameterError(
+                    f"fm{i} must be < p{i} (eta_{i} = p{i} - fm{i} > 0, Theorem 1), "
+                    f"got fm{i}={show(fm)} >= p{i}={show(p)}")
 
     @property
     def eta(self) -> tuple[float, float]:
@@ -114,21 +253,33 @@ class Switching:
     sets ``u1 = 0``, the disturbance can push the robot away while it turns, and this
     hysteresis band is what brings the position controller back.
 
-    ``brake=True`` (the default) departs from (35): in the heading mode it sets
-    ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
-    so that the robot stops instead of coasting at the speed it had when the mode began.
-    ``n_surface=False`` keeps the surface (17) and law (20) for ``v_r < 0`` too (Table I's
-    second row switched off), to show what the N-surface is for.
-
-    With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the seed;
-    the book's reproducibility chapter shows both.
+    Parameters
+    ----------
+    enter_distance : float
+        Planar distance to the (still) reference below which the heading mode is entered
+        (m, > 0).
+    exit_distance : float
+        Distance above which the heading mode is left (m); must be > ``enter_distance``.
+    enter_speed : float
+        Robot speed ``|v_c|`` below which the heading mode is entered (m/s, > 0).
+    still_speed : float
+        The reference counts as still when ``|v_r| <= still_speed`` (m/s, >= 0).
+    brake : bool
+        ``True`` (the default) departs from (35): in the heading mode it sets
+        ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
+        so that the robot stops instead of coasting at the speed it had when the mode began.
+        With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the
+        seed; the book's reproducibility chapter shows both.
+    n_surface : bool
+        ``False`` keeps the surface (17) and law (20) for ``v_r < 0`` too (Table I's second
+        row switched off), to show what the N-surface is for.
 
     Examples
     --------
     >>> Switching(enter_distance=0.2, exit_distance=0.1)
     Traceback (most recent call last):
     ...
-    ValueError: exit_distance must be > enter_distance (hysteresis), got 0.1 <= 0.2
+    polarsmc.params.ParameterError: exit_distance must be > enter_distance (hysteresis), got 0.1 <= 0.2
     """
 
     enter_distance: float = 0.05
@@ -140,14 +291,12 @@ class Switching:
 
     def __post_init__(self):
         _coerce(self, {"enter_distance": check_positive, "exit_distance": check_positive,
-                       "enter_speed": check_positive, "still_speed": _nonneg})
-        for name in ("brake", "n_surface"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+                       "enter_speed": check_positive, "still_speed": check_nonnegative,
+                       "brake": check_bool, "n_surface": check_bool})
         if not self.exit_distance > self.enter_distance:
-            raise ValueError(
+            raise ParameterError(
                 "exit_distance must be > enter_distance (hysteresis), "
-                f"got {self.exit_distance!r} <= {self.enter_distance!r}")
+                f"got {show(self.exit_distance)} <= {show(self.enter_distance)}")
 
 
 DISTURBANCE_KINDS = ("gaussian", "clipped", "none")
@@ -157,9 +306,16 @@ DISTURBANCE_KINDS = ("gaussian", "clipped", "none")
 class Disturbance:
     """Input disturbance ``f`` of (18)/(22), held constant over each control period.
 
-    ``kind="gaussian"`` is Section IV's: independent normal draws, mean 0, variance
-    ``variance`` (0.5).  A Gaussian is unbounded, so it breaks Assumption 1; ``kind="clipped"``
-    clips the same draws to ``|f_i| <= bound`` and satisfies it.  ``kind="none"`` is f = 0.
+    Parameters
+    ----------
+    kind : {"gaussian", "clipped", "none"}
+        ``"gaussian"`` is Section IV's: independent normal draws, mean 0, variance
+        ``variance``.  A Gaussian is unbounded, so it breaks Assumption 1; ``"clipped"`` clips
+        the same draws to ``|f_i| <= bound`` and satisfies it.  ``"none"`` is f = 0.
+    variance : float
+        Variance of each draw (>= 0); the paper's 0.5.
+    bound : float
+        Clipping bound of ``kind="clipped"`` (>= 0).
     """
 
     kind: str = "gaussian"
@@ -167,9 +323,8 @@ class Disturbance:
     bound: float = 0.5
 
     def __post_init__(self):
-        if self.kind not in DISTURBANCE_KINDS:
-            raise ValueError(f"disturbance kind must be one of {DISTURBANCE_KINDS}, got {self.kind!r}")
-        _coerce(self, {"variance": _nonneg, "bound": _nonneg})
+        check_choice("disturbance kind", self.kind, DISTURBANCE_KINDS)
+        _coerce(self, {"variance": check_nonnegative, "bound": check_nonnegative})
 
 
 @dataclass(frozen=True)
@@ -180,6 +335,17 @@ class Kanayama:
     with the errors in the robot's frame, and ``u = kv (z_k - z)`` drives the velocity-level
     plant (22) to them.  ``ky = kth**2 / 4`` is the critically damped choice for the
     linearised heading/lateral loop.
+
+    Parameters
+    ----------
+    kx : float
+        Gain of the along-track error ``e_x`` (> 0).
+    ky : float
+        Gain of the cross-track error ``e_y`` (> 0).
+    kth : float
+        Gain of the heading error ``sin e_theta`` (> 0).
+    kv : float
+        Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
     """
 
     kx: float = 1.0
@@ -196,6 +362,8 @@ DERIVATIVES = ("kinematic", "exact")
 SIGNUMS = ("sat", "sign")
 ORIGIN_RULES = ("joint", "cartesian", "freeze")
 
+MAX_SUBSTEPS = 1000
+
 
 @dataclass(frozen=True)
 class Options:
@@ -206,7 +374,8 @@ class Options:
     dt : float
         Control period (s); the controller is sampled every ``dt`` and held (zero-order hold).
     substeps : int
-        RK4 steps per control period (the integration step is ``dt / substeps``).
+        RK4 steps per control period (the integration step is ``dt / substeps``); an integer
+        from 1 to 1000.
     derivative : {"kinematic", "exact"}
         Reading of ``d/dt |s_theta|`` in (20), (33): ``"exact"`` keeps ``omega_c_dot`` (which
         is the control ``u2`` itself) and solves the resulting 2x2 linear system;
@@ -243,7 +412,14 @@ class Options:
     input_gain : tuple of float
         Multiplies ``u`` in the plant, ``z_dot = z_r_dot + diag(input_gain) u - f``: what a
         computed torque (19) built on a wrong ``H`` does (e.g. a mass error scales ``u1``).
-        Both entries must be > 0; (1, 1) is the paper's exact model.
+        A pair of numbers, both > 0; (1, 1) is the paper's exact model.
+
+    Examples
+    --------
+    >>> Options(substeps=0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.params.ParameterError: substeps must be an integer >= 1 and <= 1000, got 0
     """
 
     dt: float = 1e-3
@@ -265,15 +441,17 @@ class Options:
         _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
                                                    "diverge_bound", "settle_distance",
                                                    "settle_heading")})
-        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1:
-            raise ValueError(f"substeps must be an integer >= 1, got {self.substeps!r}")
-        gain = tuple(check_positive("input_gain", g) for g in self.input_gain)
-        if len(gain) != 2:
-            raise ValueError(f"input_gain must be a pair of numbers > 0, got {self.input_gain!r}")
-        object.__setattr__(self, "input_gain", gain)
+        object.__setattr__(self, "substeps", check_int("substeps", self.substeps, 1, MAX_SUBSTEPS))
+        raw = self.input_gain
+        if isinstance(raw, np.ndarray):
+            pair = raw.shape == (2,)
+        else:
+            pair = isinstance(raw, Sequence) and not isinstance(raw, (str, bytes)) and len(raw) == 2
+        if not pair:
+            raise ParameterError(f"input_gain must be a pair of numbers > 0, got {show(raw)}")
+        object.__setattr__(self, "input_gain", tuple(check_positive("input_gain", g) for g in raw))
         if not isinstance(self.kanayama, Kanayama):
-            raise ValueError("kanayama must be a Kanayama")
+            raise ParameterError(f"kanayama must be a Kanayama, got {show(self.kanayama)}")
         for name, allowed in (("derivative", DERIVATIVES), ("signum", SIGNUMS),
                               ("origin", ORIGIN_RULES), ("controller", CONTROLLERS)):
-            if getattr(self, name) not in allowed:
-                raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")
+            check_choice(name, getattr(self, name), allowed)

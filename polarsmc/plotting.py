@@ -40,7 +40,21 @@ def _valid(result, run):
 
 
 def xy_plot(result, run: int = 0, ax=None):
-    """x-y plane: reference dashed, robot solid, start markers.  Returns the axes."""
+    """x-y plane: reference dashed, robot solid, start markers.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure otherwise.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
     ax = _ax(ax)
     k = _valid(result, run)
     ax.plot(result["x_r"][run][k], result["y_r"][run][k], **REF_STYLE)
@@ -68,13 +82,43 @@ def _lines(result, run, names, labels, ax, ylabel):
 
 
 def errors_plot(result, run: int = 0, which: str = "rho_e", ax=None):
-    """One tracking error (13) against time: ``which`` in rho_e, phi_e, theta_e."""
+    """One tracking error (13) against time.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    which : {"rho_e", "phi_e", "theta_e"}
+        The error.
+    ax : matplotlib Axes, optional
+        Where to draw.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
     units = {"rho_e": r"$\rho_e$ (m)", "phi_e": r"$\phi_e$ (rad)", "theta_e": r"$\theta_e$ (rad)"}
     return _lines(result, run, [which], [which], ax, units[which])
 
 
 def velocities_plot(result, run: int = 0, ax=None):
-    """``v`` and ``omega`` of the robot, with the reference's dashed."""
+    """``v`` and ``omega`` of the robot, with the reference's dashed.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    ax : matplotlib Axes, optional
+        Where to draw.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
     ax = _ax(ax)
     k = _valid(result, run)
     t = result.time[k]

@@ -10,17 +10,27 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from .kinematics import polar_to_cartesian
-from .params import check_finite
+from .kinematics import polar_rates, polar_to_cartesian
+from .params import ParameterError, check_finite, show
 
-__all__ = ["Posture", "Reference", "reference_rates", "reference_accelerations", "closed_form"]
+__all__ = ["Posture", "Reference", "reference_rates", "reference_accelerations",
+           "reference_step", "segment_velocity", "closed_form"]
 
 
 @dataclass(frozen=True)
 class Posture:
-    """A posture in polar coordinates: distance ``rho`` >= 0 (m), polar angle ``phi`` and
-    heading ``theta`` (rad).
+    """A posture in polar coordinates.
+
+    Parameters
+    ----------
+    rho : float
+        Distance from the origin (m), >= 0.
+    phi : float
+        Polar angle (rad).
+    theta : float
+        Heading (rad).
 
     Examples
     --------
@@ -29,7 +39,7 @@ class Posture:
     >>> Posture(-1.0, 0.0, 0.0)
     Traceback (most recent call last):
     ...
-    ValueError: rho must be >= 0, got -1.0
+    polarsmc.params.ParameterError: rho must be >= 0, got -1.0
     """
 
     rho: float
@@ -40,22 +50,26 @@ class Posture:
         for name in ("rho", "phi", "theta"):
             object.__setattr__(self, name, check_finite(name, getattr(self, name)))
         if self.rho < 0.0:
-            raise ValueError(f"rho must be >= 0, got {self.rho!r}")
+            raise ParameterError(f"rho must be >= 0, got {show(self.rho)}")
 
     def cartesian(self):
         """``(x, y, theta)``."""
         return polar_to_cartesian(self.rho, self.phi, self.theta)
-
-    def as_tuple(self):
-        return (self.rho, self.phi, self.theta)
 
 
 @dataclass(frozen=True)
 class Reference:
     """Reference robot: initial posture and piecewise-constant ``(v_r, omega_r)``.
 
-    ``times[i]`` is when segment ``i`` starts (``times[0] == 0``); ``v[i]``, ``omega[i]`` hold
-    until ``times[i+1]``.  A constant-velocity reference has one segment.
+    Parameters
+    ----------
+    start : Posture
+        Initial posture.
+    times : tuple of float
+        ``times[i]`` is when segment ``i`` starts; ``times[0] == 0``, strictly increasing.
+    v, omega : tuple of float
+        ``v[i]`` (m/s), ``omega[i]`` (rad/s) hold until ``times[i+1]``.  A
+        constant-velocity reference has one segment.
 
     Examples
     --------
@@ -70,16 +84,21 @@ class Reference:
 
     def __post_init__(self):
         if not isinstance(self.start, Posture):
-            raise ValueError("reference start must be a Posture")
-        times = tuple(check_finite("reference times", t) for t in self.times)
-        v = tuple(check_finite("v_r", x) for x in self.v)
-        omega = tuple(check_finite("omega_r", x) for x in self.omega)
+            raise ParameterError("reference start must be a Posture")
+        try:
+            times = tuple(check_finite("reference times", t) for t in self.times)
+            v = tuple(check_finite("v_r", x) for x in self.v)
+            omega = tuple(check_finite("omega_r", x) for x in self.omega)
+        except TypeError:
+            raise ParameterError("reference times, v and omega must be sequences of "
+                                 "numbers") from None
         if not (len(times) == len(v) == len(omega) >= 1):
-            raise ValueError("reference times, v and omega must have the same length >= 1")
+            raise ParameterError(
+                "reference times, v and omega must have the same length >= 1")
         if times[0] != 0.0:
-            raise ValueError(f"reference times must start at 0, got {times[0]!r}")
+            raise ParameterError(f"reference times must start at 0, got {show(times[0])}")
         if any(b <= a for a, b in zip(times, times[1:])):
-            raise ValueError("reference times must be strictly increasing")
+            raise ParameterError("reference times must be strictly increasing")
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "v", v)
         object.__setattr__(self, "omega", omega)
@@ -89,41 +108,92 @@ class Reference:
         """A reference with constant ``v_r``, ``omega_r``."""
         return cls(start=start, times=(0.0,), v=(v,), omega=(omega,))
 
-    def velocity(self, t: float) -> tuple[float, float]:
-        """``(v_r, omega_r)`` commanded at time ``t`` (before the ``rho_eps`` stop)."""
-        i = int(np.searchsorted(self.times, t, side="right")) - 1
-        return self.v[max(i, 0)], self.omega[max(i, 0)]
 
 
+@njit(cache=True)
 def reference_rates(rho_r, phi_r, theta_r, v_r, omega_r):
-    """First derivatives ``(rho_r_dot, phi_r_dot, theta_r_dot)`` from the reference model (12)."""
-    alpha = phi_r - theta_r
-    return v_r * np.cos(alpha), -v_r * np.sin(alpha) / rho_r, omega_r + 0.0 * rho_r
+    """First derivatives ``(rho_r_dot, phi_r_dot, theta_r_dot)`` of the reference model (12).
+
+    (12) is the kinematics (11) of the reference robot, so this is
+    :func:`~polarsmc.kinematics.polar_rates` of the reference's posture and velocities
+    (``theta_r_dot`` broadcast to the shape of ``rho_r``, so that arrays stack).
+    """
+    rho_dot, phi_dot, theta_dot = polar_rates(rho_r, phi_r, theta_r, v_r, omega_r)
+    return rho_dot, phi_dot, theta_dot + 0.0 * rho_r
 
 
+@njit(cache=True)
 def reference_accelerations(rho_r, phi_r, theta_r, v_r, omega_r):
     """Second derivatives of the reference along (12) for constant ``v_r``, ``omega_r``.
 
     With ``alpha = phi_r - theta_r``: ``rho_ddot = -v sin(alpha) alpha_dot`` and
-    ``phi_ddot = -v (cos(alpha) alpha_dot rho - sin(alpha) rho_dot) / rho**2``, ``theta_ddot = 0``.
+    ``phi_ddot = -v (cos(alpha) alpha_dot rho - sin(alpha) rho_dot) / rho**2``,
+    ``theta_ddot = 0``.
+
+    Parameters
+    ----------
+    rho_r, phi_r, theta_r : float
+        Reference posture, ``rho_r > 0``.
+    v_r, omega_r : float
+        Reference velocities, constant.
+
+    Returns
+    -------
+    tuple of float
+        ``(rho_r_ddot, phi_r_ddot, theta_r_ddot)``.
     """
     alpha = phi_r - theta_r
-    c, s = np.cos(alpha), np.sin(alpha)
-    rho_dot = v_r * c
-    phi_dot = -v_r * s / rho_r
-    alpha_dot = phi_dot - omega_r
+    c = np.cos(alpha)
+    s = np.sin(alpha)
+    rho_dot, phi_dot, theta_dot = polar_rates(rho_r, phi_r, theta_r, v_r, omega_r)
+    alpha_dot = phi_dot - theta_dot
     rho_ddot = -v_r * s * alpha_dot
-    phi_ddot = -v_r * (c * alpha_dot * rho_r - s * rho_dot) / rho_r**2
+    phi_ddot = -v_r * (c * alpha_dot * rho_r - s * rho_dot) / (rho_r * rho_r)
     return rho_ddot, phi_ddot, 0.0 * rho_r
 
 
+@njit(cache=True)
+def reference_step(x_r, y_r, theta_r, v_r, omega_r, h):
+    """Exact step of the reference model (12), written in Cartesian form, over ``h`` with
+    ``v_r``, ``omega_r`` constant: a straight segment or a circular arc.
+
+    Parameters
+    ----------
+    x_r, y_r, theta_r : float
+        Reference posture in Cartesian coordinates.
+    v_r, omega_r : float
+        Velocities held over the step.
+    h : float
+        Step (s).
+
+    Returns
+    -------
+    tuple of float
+        The posture after ``h``.
+    """
+    if omega_r == 0.0:
+        return x_r + v_r * h * np.cos(theta_r), y_r + v_r * h * np.sin(theta_r), theta_r
+    theta_new = theta_r + omega_r * h
+    return (x_r + v_r / omega_r * (np.sin(theta_new) - np.sin(theta_r)),
+            y_r - v_r / omega_r * (np.cos(theta_new) - np.cos(theta_r)), theta_new)
+
+
+@njit(cache=True)
+def segment_velocity(t, seg_t, seg_v, seg_w, n_seg):
+    """``(v_r, omega_r)`` of a piecewise-constant profile at time ``t`` (before the
+    ``rho_eps`` stop): the segment ``j`` with the largest ``seg_t[j] <= t``."""
+    j = 0
+    for m in range(1, n_seg):
+        if t >= seg_t[m]:
+            j = m
+    return seg_v[j], seg_w[j]
+
+
 def closed_form(start: Posture, v: float, omega: float, t):
-    """Exact Cartesian posture ``(x, y, theta)`` of a constant-velocity unicycle at times ``t``
-    (a straight line or a circular arc); used to check the integrator."""
+    """Cartesian posture ``(x, y, theta)`` of a constant-velocity unicycle at times ``t``,
+    each reached in one exact step of :func:`reference_step` from ``start`` (a straight
+    line or a circular arc); used to check the simulator, which takes many steps."""
     t = np.asarray(t, dtype=float)
     x0, y0, th0 = start.cartesian()
-    th = th0 + omega * t
-    if omega == 0.0:
-        return x0 + v * t * np.cos(th0), y0 + v * t * np.sin(th0), th
-    return (x0 + v / omega * (np.sin(th) - np.sin(th0)),
-            y0 - v / omega * (np.cos(th) - np.cos(th0)), th)
+    step = np.vectorize(lambda h: reference_step(x0, y0, th0, v, omega, h))
+    return step(t)

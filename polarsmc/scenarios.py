@@ -5,8 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .params import ParameterError, show
 from .reference import Posture, Reference
-from .simulate import Case
+from .case import Case
 
 __all__ = ["Scenario", "scenario", "scenarios", "scenario5_toward_origin", "TABLE_II"]
 
@@ -36,7 +37,18 @@ class Scenario(Case):
 
 
 def scenario(number: int, *, duration: float = 30.0) -> Scenario:
-    """Scenario ``number`` (1-6) of Table II, with the horizon ``duration`` (default 30 s).
+    """Scenario ``number`` of Table II.
+
+    Parameters
+    ----------
+    number : int
+        1 to 6.
+    duration : float
+        Horizon (s); the paper's figures show 30 s.
+
+    Returns
+    -------
+    Scenario
 
     Examples
     --------
@@ -45,7 +57,7 @@ def scenario(number: int, *, duration: float = 30.0) -> Scenario:
     ((-12.0,), 37.3, 'Fig. 3(b)')
     """
     if isinstance(number, bool) or number not in TABLE_II:
-        raise ValueError(f"scenario must be one of 1-6, got {number!r}")
+        raise ParameterError(f"scenario must be one of 1-6, got {show(number)}")
     v, w, ref, robot, text, fig = TABLE_II[number]
     return Scenario(reference=Reference.constant(Posture(*ref), v, w), robot=Posture(*robot),
                     duration=duration, label=f"Scenario {number}", number=number,
@@ -53,7 +65,19 @@ def scenario(number: int, *, duration: float = 30.0) -> Scenario:
 
 
 def scenarios(numbers=range(1, 7), *, duration: float = 30.0) -> list[Scenario]:
-    """The scenarios ``numbers`` (default all six)."""
+    """Several scenarios of Table II.
+
+    Parameters
+    ----------
+    numbers : iterable of int
+        Which (default all six).
+    duration : float
+        Horizon (s).
+
+    Returns
+    -------
+    list of Scenario
+    """
     return [scenario(n, duration=duration) for n in numbers]
 
 
@@ -64,6 +88,15 @@ def scenario5_toward_origin(*, duration: float = 30.0) -> Scenario:
     *away* from the origin, although the text calls it "a path toward the origin" and says the
     distance from the origin becomes small.  Turning the heading by pi is the smallest change
     that matches the text; the reference then reaches ``rho_eps`` after about 6 s and stops.
+
+    Parameters
+    ----------
+    duration : float
+        Horizon (s).
+
+    Returns
+    -------
+    Scenario
     """
     v, w, ref, robot, _, fig = TABLE_II[5]
     return Scenario(reference=Reference.constant(Posture(ref[0], ref[1], ref[2] + _PI), v, w),

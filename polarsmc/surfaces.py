@@ -1,71 +1,161 @@
 """Tracking errors (13), sliding variables (14) and the sliding surfaces (17), (32), (34).
 
-These are the plain NumPy (matrix) forms, written as the paper writes them; the compiled
-kernel evaluates the same quantities in expanded scalar form and is tested against them.
+Compiled scalar functions, one formula per line with the paper's symbols; the simulator's
+loop, the tests and the book call these same definitions.  The matrix form of (17)/(32),
+``s = M(q_c) [...]``, is kept apart as the test oracle in :mod:`polarsmc.matrix_form`.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
-from .kinematics import M_matrix, N_matrix, wrap_angle
+from .enums import Signum
+from .kinematics import wrap_angle
 
-__all__ = ["switch", "switch_rate", "tracking_errors", "sliding_variables", "surface"]
+__all__ = ["sgn", "switch", "switch_rate", "tracking_errors", "sliding_variable",
+           "position_surface", "heading_surface"]
 
 
-def switch(x, signum: str = "sat", width: float = 0.05):
-    """The discontinuity of the laws: ``sgn(x)``, or ``sat(x / width)`` when ``signum="sat"``.
+@njit(cache=True)
+def sgn(x):
+    """The signum: -1, 0 or 1 as a float.
 
     Examples
     --------
-    >>> float(switch(0.025, "sat", 0.05)), float(switch(0.01, "sign"))
+    >>> sgn(-0.3), sgn(0.0), sgn(2.0)
+    (-1.0, 0.0, 1.0)
+    """
+    return (x > 0.0) - (x < 0.0) + 0.0
+
+
+@njit(cache=True)
+def switch(x, signum, width):
+    """The discontinuity of the laws: ``sgn(x)``, or ``sat(x / width)`` for ``Signum.SAT``.
+
+    Parameters
+    ----------
+    x : float
+        Argument.
+    signum : int
+        :class:`~polarsmc.enums.Signum` code.
+    width : float
+        Boundary-layer width of the saturation.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> switch(0.025, Signum.SAT, 0.05), switch(0.01, Signum.SIGN, 0.05)
     (0.5, 1.0)
     """
-    if signum == "sign":
-        return np.sign(x)
-    return np.clip(x / width, -1.0, 1.0)
+    if signum == Signum.SIGN:
+        return sgn(x)
+    r = x / width
+    return min(1.0, max(-1.0, r))
 
 
-def switch_rate(x, x_dot, signum: str = "sat", width: float = 0.05):
-    """Time derivative of :func:`switch` along ``x(t)`` (zero for the signum, off ``x = 0``)."""
-    if signum == "sign":
-        return 0.0 * x
-    return np.where(np.abs(x) < width, x_dot / width, 0.0)
+@njit(cache=True)
+def switch_rate(x, x_dot, signum, width):
+    """Time derivative of :func:`switch` along ``x(t)`` (zero for the signum, off ``x = 0``).
 
+    Parameters
+    ----------
+    x, x_dot : float
+        Argument and its rate.
+    signum : int
+        :class:`~polarsmc.enums.Signum` code.
+    width : float
+        Boundary-layer width.
 
-def tracking_errors(q_c, q_r, wrap: bool = True):
-    """Tracking errors (13): ``(rho_e, phi_e, theta_e) = q_c - q_r``.
-
-    With ``wrap=True`` (what the controllers use) the two angle errors are wrapped into
-    (-pi, pi], so that a whole turn is not an error.
+    Returns
+    -------
+    float
     """
-    e = np.asarray(q_c, dtype=float) - np.asarray(q_r, dtype=float)
-    if wrap:
-        e = np.array([e[0], wrap_angle(e[1]), wrap_angle(e[2])])
-    return e
+    if signum == Signum.SIGN or abs(x) >= width:
+        return 0.0
+    return x_dot / width
 
 
-def sliding_variables(e, e_dot, k1, k2, k3):
-    """Sliding variables (14): ``s_rho, s_phi, s_theta = e_dot + diag(k1, k2, k3) e``."""
-    return np.asarray(e_dot, dtype=float) + np.array([k1, k2, k3]) * np.asarray(e, dtype=float)
+@njit(cache=True)
+def tracking_errors(rho_c, phi_c, theta_c, rho_r, phi_r, theta_r):
+    """Tracking errors (13), ``(rho_e, phi_e, theta_e) = q_c - q_r``, angles wrapped.
 
+    The two angle errors are wrapped into (-pi, pi], so that a whole turn is not an error
+    (a choice the paper does not discuss).
 
-def surface(q_c, e, e_dot, gains, *, kind: str = "M", signum: str = "sat", width: float = 0.05):
-    """Sliding surface (17) (``kind="M"``), (32) (``kind="N"``) or (34) (``kind="heading"``).
+    Parameters
+    ----------
+    rho_c, phi_c, theta_c : float
+        Robot posture.
+    rho_r, phi_r, theta_r : float
+        Reference posture.
 
-    ``q_c`` is the robot's posture, ``e`` and ``e_dot`` the errors (13) and their rates.  For
-    ``kind="M"``/``"N"`` it needs ``rho_c > 0`` (the matrix form divides by ``rho_c``; the
-    kernel's expanded form does not).  For ``"heading"`` the gain is ``gains.k3_heading``.
+    Returns
+    -------
+    tuple of float
     """
-    if kind == "heading":
-        s_theta = e_dot[2] + gains.k3_heading * e[2]
-        return np.array([0.0, s_theta])
-    s_rho, s_phi, s_theta = sliding_variables(e, e_dot, gains.k1, gains.k2, gains.k3)
-    rho_c = q_c[0]
-    vec = np.array([
-        s_rho + gains.k0 * switch(e[0], signum, width) * abs(s_theta),
-        s_phi + gains.k0 / rho_c * switch(e[1], signum, width) * abs(s_theta),
-        s_theta,
-    ])
-    mat = M_matrix(*q_c) if kind == "M" else N_matrix(*q_c)
-    return mat @ vec
+    rho_e = rho_c - rho_r
+    phi_e = wrap_angle(phi_c - phi_r)
+    theta_e = wrap_angle(theta_c - theta_r)
+    return rho_e, phi_e, theta_e
+
+
+@njit(cache=True)
+def sliding_variable(e, e_dot, k):
+    """One sliding variable of (14): ``s = e_dot + k e``."""
+    return e_dot + k * e
+
+
+@njit(cache=True)
+def position_surface(rho_c, alpha_c, rho_e, phi_e, theta_e, rho_e_dot, phi_e_dot,
+                     theta_e_dot, gains, signum, width, row_sign):
+    """Surface (17) (``row_sign = 1``) or (32) (``row_sign = -1``), expanded.
+
+    Multiplying out ``M(q_c)`` against the bracketed vector, the ``k0 / rho_c`` of its second
+    entry meets the ``rho_c`` of M's second column, so the expanded form never divides by
+    ``rho_c`` (Remark 1).
+
+    Parameters
+    ----------
+    rho_c, alpha_c : float
+        Robot distance and ``alpha_c = phi_c - theta_c``.
+    rho_e, phi_e, theta_e : float
+        Errors (13).
+    rho_e_dot, phi_e_dot, theta_e_dot : float
+        Their rates.
+    gains : LawGains
+        Uses ``k0, k1, k2, k3``.
+    signum : int
+        :class:`~polarsmc.enums.Signum` code.
+    width : float
+        Boundary-layer width.
+    row_sign : float
+        1 for M, -1 for N (N negates the first two entries of M's second row).
+
+    Returns
+    -------
+    tuple of float
+        ``(s1, s2, s_theta)``.
+    """
+    c = np.cos(alpha_c)
+    s = np.sin(alpha_c)
+    s_rho = sliding_variable(rho_e, rho_e_dot, gains.k1)
+    rho_s_phi = rho_c * sliding_variable(phi_e, phi_e_dot, gains.k2)
+    s_theta = sliding_variable(theta_e, theta_e_dot, gains.k3)
+    abs_st = abs(s_theta)
+    sig_rho = switch(rho_e, signum, width)
+    sig_phi = switch(phi_e, signum, width)
+    a = s_rho + gains.k0 * sig_rho * abs_st       # first entry of the bracketed vector
+    b = rho_s_phi + gains.k0 * sig_phi * abs_st   # rho_c times its second entry
+    s1 = c * a - s * b
+    s2 = row_sign * (s * a + c * b) + s_theta
+    return s1, s2, s_theta
+
+
+@njit(cache=True)
+def heading_surface(theta_e, theta_e_dot, k3_heading):
+    """Surface (34): ``s = (0, s_theta)`` with its own gain; returns ``s_theta``."""
+    return sliding_variable(theta_e, theta_e_dot, k3_heading)

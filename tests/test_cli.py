@@ -101,3 +101,24 @@ def test_reproduce_writes_csv_summary_and_figures(tmp_path, capsys):
     summary = pd.read_csv(tmp_path / "summary.csv")
     assert summary["status"].tolist() == ["ok"] * 6
     assert (tmp_path / "scenario_1.png").stat().st_size > 20_000
+
+
+def test_a_bug_is_a_traceback_not_a_usage_error(monkeypatch, capsys):
+    """Only ParameterError (bad input) becomes exit 2 and one line; an internal ValueError
+    propagates, so a bug is not reported as the user's mistake."""
+    import importlib
+
+    module = importlib.import_module("polarsmc.simulate")
+
+    def broken(*args, **kwargs):
+        raise ValueError("an internal bug")
+
+    monkeypatch.setattr(module, "simulate", broken)
+    with pytest.raises(ValueError, match="an internal bug"):
+        main(["run", "--scenario", "1", "--duration", "1"])
+
+
+def test_bad_parameter_is_one_line_exit_2(capsys):
+    code, out, err = run_cli(["run", "--scenario", "1", "--k0", "0.5"], capsys)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "k0 must be > 1" in err

@@ -1,34 +1,106 @@
-"""Every argument of the public API is documented (python-control's habit)."""
+"""The public API is documented in numpydoc form, every argument by name (python-control's
+habit), and every model function names the equation it implements."""
 
 import inspect
+import re
 
 import pytest
+from numpydoc.docscrape import NumpyDocString
 
 import polarsmc
-from polarsmc import dynamics, metrics, plotting
+from polarsmc import (baselines, controllers, dynamics, experiments, kinematics, metrics,
+                      packing, plant, plotting, reference, surfaces)
 
 
-PUBLIC = [polarsmc.simulate, polarsmc.scenario, polarsmc.Gains, polarsmc.Options,
-          polarsmc.Switching, polarsmc.Case, plotting.scenario_figure, metrics.settling_time]
+def _py(obj):
+    return getattr(obj, "py_func", obj)        # a numba dispatcher wraps the Python function
 
 
-@pytest.mark.parametrize("obj", PUBLIC, ids=lambda o: o.__name__)
-def test_every_parameter_is_documented(obj):
-    doc = inspect.getdoc(obj) or ""
-    target = obj.__init__ if inspect.isclass(obj) else obj
-    params = [p for p in inspect.signature(target).parameters if p not in ("self",)]
-    missing = [p for p in params if p not in doc]
-    assert not missing, f"{obj.__name__}: undocumented {missing}"
+PUBLIC_FUNCTIONS = [
+    polarsmc.simulate, polarsmc.scenario, polarsmc.scenarios,
+    polarsmc.scenario5_toward_origin,
+    kinematics.wrap_angle, kinematics.cartesian_rates, kinematics.polar_rates,
+    surfaces.switch, surfaces.switch_rate, surfaces.tracking_errors,
+    surfaces.position_surface,
+    controllers.g_vector, controllers.position_control, controllers.heading_control,
+    controllers.next_mode,
+    reference.reference_accelerations, reference.reference_step,
+    baselines.robot_frame_errors, baselines.kanayama_control,
+    plant.explicit_rk,
+    packing.law_gains, packing.kernel_options,
+    metrics.summary_records, metrics.settling_time, metrics.total_variation,
+    metrics.converged,
+    plotting.xy_plot, plotting.errors_plot, plotting.velocities_plot,
+    plotting.scenario_figure,
+    dynamics.computed_torque, dynamics.torque_plant, dynamics.wheel_torques,
+    experiments.random_postures, experiments.initial_posture_study,
+]
+PUBLIC_CLASSES = [polarsmc.Gains, polarsmc.Options, polarsmc.Switching,
+                  polarsmc.Disturbance, polarsmc.Case, polarsmc.Posture, polarsmc.Reference,
+                  dynamics.Robot]
 
 
-def test_each_model_function_names_its_equation():
-    from polarsmc import controllers, kinematics, reference, surfaces
+def _documented(section) -> set:
+    names = set()
+    for p in section:
+        for name in re.split(r"\s*,\s*", p.name):
+            names.add(name.strip().lstrip("*"))
+    return names
 
-    for mod, names in ((kinematics, ["cartesian_rates", "polar_rates", "M_matrix", "N_matrix"]),
-                       (surfaces, ["tracking_errors", "sliding_variables", "surface"]),
-                       (reference, ["reference_rates"]),
-                       (controllers, ["position_law", "heading_law"]),
-                       (dynamics, ["H_matrix", "F_vector", "computed_torque", "torque_plant"])):
-        for name in names:
-            doc = getattr(mod, name).__doc__
-            assert "(" in doc and any(ch.isdigit() for ch in doc), f"{mod.__name__}.{name}"
+
+def _name(obj):
+    return _py(obj).__qualname__
+
+
+@pytest.mark.parametrize("obj", PUBLIC_FUNCTIONS, ids=_name)
+def test_every_function_argument_is_documented(obj):
+    func = _py(obj)
+    doc = NumpyDocString(inspect.getdoc(func) or "")
+    params = [p for p in inspect.signature(func).parameters]
+    missing = [p for p in params if p not in _documented(doc["Parameters"])]
+    assert not missing, f"{func.__qualname__}: Parameters section lacks {missing}"
+    assert doc["Returns"] or doc["Yields"], f"{func.__qualname__}: no Returns section"
+
+
+@pytest.mark.parametrize("cls", PUBLIC_CLASSES, ids=lambda c: c.__name__)
+def test_every_field_of_a_parameter_class_is_documented(cls):
+    doc = NumpyDocString(inspect.getdoc(cls) or "")
+    params = [p for p in inspect.signature(cls).parameters]
+    missing = [p for p in params if p not in _documented(doc["Parameters"])]
+    assert not missing, f"{cls.__name__}: Parameters section lacks {missing}"
+
+
+def test_the_parser_sees_a_missing_argument():
+    """The check above can fail: a docstring that names an argument only in prose."""
+    def f(alpha, beta):
+        """Do it with alpha and beta.
+
+        Parameters
+        ----------
+        alpha : float
+            The first.
+
+        Returns
+        -------
+        float
+        """
+
+    doc = NumpyDocString(inspect.getdoc(f))
+    assert "beta" not in _documented(doc["Parameters"])
+
+
+MODEL = {
+    kinematics: ["cartesian_rates", "polar_rates", "M_matrix", "N_matrix"],
+    surfaces: ["tracking_errors", "sliding_variable", "position_surface", "heading_surface"],
+    reference: ["reference_rates", "reference_accelerations", "reference_step"],
+    controllers: ["position_control", "heading_control", "next_mode", "g_vector"],
+    dynamics: ["H_matrix", "F_vector", "computed_torque", "torque_plant"],
+}
+
+
+@pytest.mark.parametrize("mod", MODEL, ids=lambda m: m.__name__)
+def test_each_model_function_names_its_equation(mod):
+    for name in MODEL[mod]:
+        doc = inspect.getdoc(_py(getattr(mod, name))) or ""
+        first = doc.split("\n\n")[0]
+        assert re.search(r"\((\d+)\)|Table I", first), f"{mod.__name__}.{name}: {first!r}"

@@ -41,3 +41,56 @@ def test_every_notebook_is_in_the_toc():
     toc = (ROOT / "_toc.yml").read_text()
     for nb in (ROOT / "book").glob("*.ipynb"):
         assert f"book/{nb.stem}" in toc, nb.name
+
+
+MAX_CELL_LINES = 25     # a cell longer than this belongs in the package
+MAX_LINE = 80           # the rendered column holds about 80 characters at 1300 px
+
+
+def test_notebook_cells_are_short_and_fit_the_column():
+    problems = []
+    for nb in sorted((ROOT / "book").glob("*.ipynb")):
+        for i, cell in enumerate(json.loads(nb.read_text())["cells"]):
+            if cell["cell_type"] != "code":
+                continue
+            lines = "".join(cell["source"]).splitlines()
+            if len(lines) > MAX_CELL_LINES:
+                problems.append(f"{nb.name} cell {i}: {len(lines)} lines")
+            problems += [f"{nb.name} cell {i}: a line of {len(line)} characters"
+                         for line in lines if len(line) > MAX_LINE]
+    assert not problems, "\n".join(problems)
+
+
+# LaTeX commands whose backslash-letter start is also a Python/JSON escape: written into a
+# notebook through a non-raw string, "\rho" becomes a carriage return and "ho", "\theta" a
+# tab and "heta", "\nabla" a line break and "abla".  MathJax typesets what is left, so a
+# line break inside inline math followed by such a tail is as suspect as a control character.
+_CONTROL = re.compile(r"[\x00-\x09\x0b-\x1f\x7f]")
+_INLINE_MATH = re.compile(r"(?<!\$)\$(?!\$)(.+?)(?<!\$)\$(?!\$)", re.S)
+_TAIL = re.compile(r"\n(ho|heta|au|imes|abla|u|eq|ot|ight|angle)(?![a-z])")
+
+
+def _lost_escapes(text: str) -> list[str]:
+    found = [f"control character {hex(ord(m.group()))}" for m in _CONTROL.finditer(text)]
+    for m in _INLINE_MATH.finditer(text):
+        tail = _TAIL.search(m.group(1))
+        if tail:
+            found.append(f"a line break then {tail.group(1)!r} in ${m.group(1)[:40]}$")
+    return found
+
+
+def test_markdown_has_no_lost_escapes():
+    problems = []
+    for nb in sorted((ROOT / "book").glob("*.ipynb")):
+        for i, cell in enumerate(json.loads(nb.read_text())["cells"]):
+            if cell["cell_type"] == "markdown":
+                problems += [f"{nb.name} cell {i}: {p}"
+                             for p in _lost_escapes("".join(cell["source"]))]
+    assert not problems, "\n".join(problems)
+
+
+def test_the_lost_escape_check_sees_the_faults_it_is_for():
+    assert _lost_escapes("until $\nho_e$ first changes sign")
+    assert _lost_escapes("$s_\theta$")
+    assert _lost_escapes("$\rho_c$")
+    assert not _lost_escapes("until $\\rho_e$ or\n$\\phi_e$ first changes sign, $a$\nho")

@@ -12,9 +12,10 @@ def test_batch_equals_one_by_one_bit_for_bit():
     gains = [Gains(), Gains(q1=12.0), Gains(), Gains(k1=3.0), Gains(), Gains()]
     batch = simulate(cases, gains=gains, seed=7, duration=3.0, record_interval=0.01)
     for i, c in enumerate(cases):
-        one = simulate(c, gains=gains[i], seed=batch.seeds[i], duration=3.0, record_interval=0.01)
+        one = simulate(c, gains=gains[i], seed=[batch.seeds[i]], duration=3.0,
+                       record_interval=0.01)
         assert np.array_equal(one.signals[0], batch.signals[i], equal_nan=True)
-        assert np.array_equal(one.acc[0], batch.acc[i])
+        assert one.tally[0].tobytes() == batch.tally[i].tobytes()
 
 
 def test_run_zero_of_an_int_seeded_batch_equals_the_case_alone():
@@ -37,7 +38,7 @@ def test_recording_interval_and_block_do_not_change_the_integration():
     summary = simulate(scenario(3), seed=1, duration=5.0, record_interval=None)
     assert np.array_equal(full.signals[0, ::500], coarse.signals[0])
     assert np.array_equal(full.final, summary.final)
-    assert np.array_equal(full.acc, summary.acc)
+    assert full.tally.tobytes() == summary.tally.tobytes()
     assert summary.time.size == 0 and summary.signals.shape[1] == 0
 
 
@@ -170,10 +171,13 @@ def test_six_scenarios_converge_across_seeds():
 
 
 def test_scenario4_velocity_follows_negative_reference(six):
-    t = six.time
-    v = six["v"][3]
-    assert np.all(v[t > 5.0] < 0)
-    assert abs(v[-1] + 12.0) < 0.05
+    from polarsmc.experiments import SCENARIO4_SPEED, follows_negative_speed
+
+    ev = follows_negative_speed(six, 3)
+    assert ev["holds"]
+    t, v = six.time, six["v"][3]
+    assert np.all(v[t > SCENARIO4_SPEED["t_after"]] < 0)
+    assert abs(v[-1] + 12.0) < SCENARIO4_SPEED["tolerance"]
 
 
 def test_scenario2_position_first_then_heading(six):
@@ -233,3 +237,50 @@ def test_input_gain_scales_the_applied_input():
     dw = np.diff(r["omega"][0]) / 1e-3
     np.testing.assert_allclose(dv, 0.5 * r["u1"][0][:-1], rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(dw, 2.0 * r["u2"][0][:-1], rtol=1e-9, atol=1e-6)
+
+
+def test_seed_sequence_is_not_mutated_and_single_run_equals_run_zero():
+    root = np.random.SeedSequence(1234)
+    before = root.n_children_spawned
+    a = simulate([scenario(1), scenario(3)], seed=root, duration=1.0, record_interval=0.1)
+    b = simulate([scenario(1), scenario(3)], seed=root, duration=1.0, record_interval=0.1)
+    one = simulate(scenario(1), seed=root, duration=1.0, record_interval=0.1)
+    assert root.n_children_spawned == before
+    assert np.array_equal(a.signals, b.signals)
+    assert np.array_equal(one.signals[0], a.signals[0])
+    # and an int seed is the same as SeedSequence(int)
+    c = simulate(scenario(1), seed=1234, duration=1.0, record_interval=0.1)
+    assert np.array_equal(c.signals, one.signals)
+
+
+def test_success_message_and_selection_by_label():
+    r = simulate([scenario(1), scenario(4)], options=Options(derivative="exact"), duration=5.0,
+                 seed=0, record_interval=0.1)
+    assert r.status == ["ok", "diverged"]
+    assert r.success.tolist() == [True, False]
+    assert r.message[0] == "reached the horizon t = 5 s"
+    assert r.message[1].startswith("diverged at t = ")
+    four = r.select("Scenario 4")
+    assert four.labels == ["Scenario 4"] and four.status == ["diverged"]
+    assert np.array_equal(four.signals[0], r.signals[1], equal_nan=True)
+    assert r.select(1, 0).labels == ["Scenario 4", "Scenario 1"]
+    with pytest.raises(KeyError, match="no run is labelled"):
+        r.select("Scenario 9")
+
+
+def test_summary_only_result_refuses_to_frame_clearly():
+    r = simulate(scenario(1), duration=0.5, record_interval=None)
+    with pytest.raises(ValueError, match="kept only the summary"):
+        r.to_frame()
+    assert len(r.summary()) == 1
+
+
+def test_signal_columns_come_from_one_list_of_names():
+    from polarsmc.layout import SIGNAL, SIGNALS
+
+    r = simulate(scenario(3), duration=0.5, record_interval=0.1, disturbance=NO_DIST)
+    assert r.names == SIGNALS == SIGNAL.names
+    f = r.to_frame()
+    np.testing.assert_array_equal(f["theta"].to_numpy(), r["theta"][0])
+    np.testing.assert_array_equal(r.final_value("x"), r.final[:, SIGNALS.index("x")])
+    assert r["rho"][0][-1] == pytest.approx(np.hypot(r["x"][0][-1], r["y"][0][-1]))

@@ -4,8 +4,11 @@ import numpy as np
 import pytest
 
 from polarsmc import Disturbance, Gains, Options, scenario, simulate
-from polarsmc.controllers import g_vector
-from polarsmc.surfaces import switch
+from polarsmc.matrix_form import g_vector
+from polarsmc.enums import Signum
+from polarsmc.surfaces import switch as _switch
+
+switch = np.vectorize(lambda x, name, width: _switch(x, Signum.from_name(name), width))
 
 NO_DIST = Disturbance(kind="none")
 G = Gains()

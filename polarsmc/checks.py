@@ -1,0 +1,125 @@
+"""Checking :func:`~polarsmc.simulate.simulate`'s arguments, once, at the boundary.
+
+Every failure raises :class:`~polarsmc.params.ParameterError` naming the argument and the
+rule; past this module the compiled core assumes valid input.
+"""
+
+from __future__ import annotations
+
+from numbers import Integral
+
+import numpy as np
+
+from .case import Case
+from .params import Disturbance, Gains, Options, ParameterError, Switching, check_positive, \
+    show
+
+__all__ = ["as_cases", "as_gains", "as_seed_sequences", "as_block", "steps", "common_duration",
+           "defaults"]
+
+
+def as_cases(cases) -> list:
+    """One Case, or a non-empty sequence of them, as a list."""
+    if isinstance(cases, Case):
+        return [cases]
+    try:
+        cases = list(cases)
+    except TypeError:
+        cases = None
+    if not cases or not all(isinstance(c, Case) for c in cases):
+        raise ParameterError("cases must be a Case or a non-empty sequence of Case")
+    return cases
+
+
+def defaults(options, switching, disturbance):
+    """Fill in the defaults and check the types of the shared parameter sets."""
+    options = Options() if options is None else options
+    switching = Switching() if switching is None else switching
+    disturbance = Disturbance() if disturbance is None else disturbance
+    for name, obj, typ in (("options", options, Options), ("switching", switching, Switching),
+                           ("disturbance", disturbance, Disturbance)):
+        if not isinstance(obj, typ):
+            raise ParameterError(f"{name} must be a {typ.__name__}")
+    return options, switching, disturbance
+
+
+def as_gains(gains, n: int) -> list:
+    """One Gains for every run, or a sequence of ``n``."""
+    gains = Gains() if gains is None else gains
+    if isinstance(gains, Gains):
+        return [gains] * n
+    try:
+        gains = list(gains)
+    except TypeError:
+        gains = []
+    if len(gains) != n or not all(isinstance(g, Gains) for g in gains):
+        raise ParameterError(f"gains must be one Gains or a sequence of {n} of them")
+    return gains
+
+
+def _is_int(x) -> bool:
+    return isinstance(x, Integral) and not isinstance(x, (bool, np.bool_))
+
+
+def _children(root: np.random.SeedSequence, n: int) -> list:
+    """The first ``n`` children of ``root``, derived without spawning (``root`` unchanged)."""
+    return [np.random.SeedSequence(root.entropy, spawn_key=root.spawn_key + (i,),
+                                   pool_size=root.pool_size) for i in range(n)]
+
+
+def as_seed_sequences(seed, n: int) -> list:
+    """One SeedSequence per run.
+
+    An int or a SeedSequence is a root: run ``i`` draws from its ``i``-th child, whatever
+    ``n`` is, so run 0 of a batch equals the same case run alone with the same seed.  A
+    sequence gives each run its own (used as given).  Nothing passed in is modified.
+    """
+    if isinstance(seed, np.random.SeedSequence):
+        return _children(seed, n)
+    if _is_int(seed):
+        if seed < 0:
+            raise ParameterError(f"seed must be >= 0, got {show(seed)}")
+        return _children(np.random.SeedSequence(int(seed)), n)
+    try:
+        seeds = list(seed)
+    except TypeError:
+        seeds = None
+    if seeds is None or len(seeds) != n:
+        raise ParameterError(
+            f"seed must be an int, a SeedSequence or a sequence of {n} of them")
+    out = []
+    for s in seeds:
+        if isinstance(s, np.random.SeedSequence):
+            out.append(s)
+        elif _is_int(s) and s >= 0:
+            out.append(np.random.SeedSequence(int(s)))
+        else:
+            raise ParameterError(
+                f"each seed must be an int >= 0 or a SeedSequence, got {show(s)}")
+    return out
+
+
+def steps(duration, dt, name) -> int:
+    """``duration`` as a whole positive number of control periods ``dt``."""
+    n = int(round(duration / dt))
+    if n < 1 or abs(n * dt - duration) > 1e-9 * max(duration, 1.0):
+        raise ParameterError(f"{name} must be a positive whole number of control periods "
+                             f"dt={dt}, got {show(duration)}")
+    return n
+
+
+def common_duration(cases, duration) -> float:
+    """``duration``, or the cases' own horizon when they agree."""
+    if duration is None:
+        durations = {c.duration for c in cases}
+        if len(durations) != 1:
+            raise ParameterError("cases have different durations; pass duration=")
+        duration = durations.pop()
+    return check_positive("duration", duration)
+
+
+def as_block(block) -> int:
+    """Control steps per call into the compiled loop."""
+    if not _is_int(block) or block < 1:
+        raise ParameterError(f"block must be an integer >= 1, got {show(block)}")
+    return int(block)

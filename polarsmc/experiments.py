@@ -1,0 +1,269 @@
+"""Studies built on :func:`~polarsmc.simulate.simulate`: the book's evidence as tested
+functions.
+
+* convergence criteria (:data:`CONVERGED`, :data:`AT_POINT`), shared by the tests and the book;
+* random initial postures and the study of a controller from them
+  (:func:`random_postures`, :func:`initial_posture_study`);
+* a sweep over variants of the parameters (:func:`sweep`, :func:`verdict`);
+* the determinant ``D`` along a recorded run (:func:`determinant_along`) and
+  :func:`remark3_margin`;
+* the claims of the paper as checks that return their evidence (:mod:`polarsmc.claims`
+  assembles them into the book's ledger).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .case import Case
+from .controllers import determinant, g_vector, row_sign
+from .enums import Mode, Signum
+from .kinematics import wrap_angle
+from .params import Disturbance, Options
+from .reference import Posture
+from .scenarios import scenarios
+from .simulate import simulate
+from .surfaces import switch
+
+__all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
+           "initial_posture_study", "sweep", "verdict", "determinant_along", "remark3_margin",
+           "follows_negative_speed"]
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """A convergence criterion on the final errors.
+
+    Parameters
+    ----------
+    distance : float
+        Largest final planar distance to the reference (m).
+    heading : float
+        Largest final ``|theta_e|`` (rad).
+    """
+
+    distance: float = 0.05
+    heading: float = 0.02
+
+    def met(self, summary):
+        """Which runs of a summary ended ``ok`` within the tolerance (see
+        :func:`polarsmc.metrics.converged`)."""
+        from .metrics import converged
+
+        return converged(summary, self.distance, self.heading)
+
+
+#: The book's criterion for "converged": within 5 cm and 0.02 rad at the end.
+CONVERGED = Tolerance(0.05, 0.02)
+#: For the fixed point of Scenario 2, where the heading controller has the last word.
+AT_POINT = Tolerance(0.05, 0.01)
+#: Scenario 4's check that v_c follows the negative v_r: after ``t_after`` s v_c < 0, and
+#: at the end within ``tolerance`` m/s of v_r.
+SCENARIO4_SPEED = {"t_after": 5.0, "tolerance": 0.05}
+
+
+def random_postures(n: int, *, seed: int, rho_max: float = 60.0) -> list[Posture]:
+    """``n`` robot postures, ``rho`` uniform on [0, rho_max], both angles on [-pi, pi).
+
+    Parameters
+    ----------
+    n : int
+        How many.
+    seed : int
+        Seed of the NumPy generator that draws them.
+    rho_max : float
+        Largest distance from the origin (m).
+
+    Returns
+    -------
+    list of Posture
+    """
+    rng = np.random.default_rng(seed)
+    return [Posture(rng.uniform(0.0, rho_max), rng.uniform(-np.pi, np.pi),
+                    rng.uniform(-np.pi, np.pi)) for _ in range(n)]
+
+
+def initial_posture_study(reference, postures, *, options: Options | None = None,
+                          disturbance: Disturbance | None = None, seed=0,
+                          tolerance: Tolerance = CONVERGED, label: str = "run"):
+    """Run a reference from every posture and summarise.
+
+    Parameters
+    ----------
+    reference : Reference
+        The reference all runs track.
+    postures : list of Posture
+        The robot's initial postures (e.g. :func:`random_postures`).
+    options : Options, optional
+        Simulator options (e.g. the controller).
+    disturbance : Disturbance, optional
+        Default: Section IV's Gaussian.
+    seed : int
+        Root seed of the batch.
+    tolerance : Tolerance
+        What counts as converged.
+    label : str
+        Prefix of the runs' labels.
+
+    Returns
+    -------
+    dict
+        ``cases`` and ``result`` (summary only), ``summary`` (DataFrame, with a boolean
+        ``converged`` column), and the shares ``converged``, ``failed`` (diverged or
+        singular) and the ``median_settling_time`` of the converged runs.
+    """
+    import pandas as pd
+
+    cases = [Case(reference=reference, robot=p, label=f"{label}{i}")
+             for i, p in enumerate(postures)]
+    result = simulate(cases, seed=seed, options=options, disturbance=disturbance,
+                      record_interval=None)
+    summary = pd.DataFrame(result.summary_records())
+    ok = tolerance.met(summary)
+    summary["converged"] = ok
+    return {"cases": cases, "result": result, "summary": summary,
+            "converged": float(ok.mean()), "failed": float((summary.status != "ok").mean()),
+            "median_settling_time": float(summary.loc[ok, "settling_time"].median())}
+
+
+def verdict(summary, tolerance: Tolerance = CONVERGED) -> dict:
+    """One row on a batch: did every run finish, how far from converged is the worst.
+
+    Parameters
+    ----------
+    summary : DataFrame
+        :meth:`SimResult.summary`.
+    tolerance : Tolerance
+        For the ``converged`` count.
+
+    Returns
+    -------
+    dict
+        ``all ok`` (every run finished, converged or not), ``converged`` (how many met the
+        tolerance), the largest final distance (m), final ``|theta_e|`` (rad) and settling
+        time (s).
+    """
+    return {"all ok": bool((summary["status"] == "ok").all()),
+            "converged": int(tolerance.met(summary).sum()),
+            "max final distance (m)": float(summary["position_error"].max()),
+            "max final |theta_e| (rad)": float(summary["heading_error"].abs().max()),
+            "max settling time (s)": float(summary["settling_time"].max())}
+
+
+def sweep(variants: dict, *, cases=None, seed=0, tolerance: Tolerance = CONVERGED):
+    """Re-run a batch once per variant and tabulate :func:`verdict`.
+
+    Parameters
+    ----------
+    variants : dict
+        Name -> keyword arguments of :func:`~polarsmc.simulate.simulate` (``options``,
+        ``switching``, ``disturbance``, ``gains``, ``seed``, ``cases``...).
+    cases : list of Case, optional
+        Default: the six scenarios.
+    seed : int
+        Seed unless a variant gives its own.
+    tolerance : Tolerance
+        What counts as converged.
+
+    Returns
+    -------
+    DataFrame
+        One row per variant.
+    """
+    import pandas as pd
+
+    base = scenarios() if cases is None else cases
+    rows = {}
+    for name, kw in variants.items():
+        kw = dict(kw)
+        res = simulate(kw.pop("cases", base), seed=kw.pop("seed", seed), record_interval=None,
+                       **kw)
+        rows[name] = verdict(pd.DataFrame(res.summary_records()), tolerance)
+    return pd.DataFrame(rows).T
+
+
+def _mode_sign(mode):
+    return row_sign(Mode.REVERSE if mode == Mode.REVERSE else Mode.POSITION)
+
+
+def determinant_along(result, run: int = 0, k0: float | None = None) -> np.ndarray:
+    """``D = 1 + k0 sgn(s_theta) g2`` at each recorded instant of a run.
+
+    In the exact reading the law divides by ``D``; in the kinematic reading ``D``
+    multiplies ``u2`` in ``ds2/dt``, so where ``D < 0`` the reaching law of ``s2`` is
+    reversed.  The switch values are those of the run's options.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    k0 : float, optional
+        Default: the run's own gain.
+
+    Returns
+    -------
+    ndarray
+        One value per recorded instant (NaN after the run stopped).
+    """
+    k0 = result.gains[run].k0 if k0 is None else k0
+    signum = Signum.from_name(result.options.signum)
+    width = result.options.boundary_layer
+    cols = [result[n][run] for n in ("phi", "theta", "rho_e", "phi_e", "s_theta", "mode")]
+    out = np.full(result.time.size, np.nan)
+    for j, (phi, theta, rho_e, phi_e, s_theta, mode) in enumerate(zip(*cols)):
+        if not np.isfinite(mode):
+            continue
+        g = g_vector(phi - theta, switch(rho_e, signum, width), switch(phi_e, signum, width),
+                     _mode_sign(int(mode)))
+        out[j] = determinant(k0, s_theta, g[1])
+    return out
+
+
+def remark3_margin(result) -> float:
+    """Smallest ``| |phi_c - theta_c| - pi/2 |`` over every recorded instant of every run:
+    how close the runs pass to the posture that the constraint of the paper's [14]
+    excludes (Remark 3).
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+
+    Returns
+    -------
+    float
+        The margin (rad).
+    """
+    alpha = wrap_angle(np.asarray(result["phi"] - result["theta"], dtype=float))
+    return float(np.nanmin(np.abs(np.abs(alpha) - np.pi / 2)))
+
+
+def follows_negative_speed(result, run: int, *, t_after: float = SCENARIO4_SPEED["t_after"],
+                           tolerance: float = SCENARIO4_SPEED["tolerance"]) -> dict:
+    """Scenario 4's claim that ``v_c`` follows the negative ``v_r``.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    t_after : float
+        From when on ``v_c`` must be negative (s).
+    tolerance : float
+        Largest final ``|v_c - v_r|`` (m/s).
+
+    Returns
+    -------
+    dict
+        ``negative_after`` (bool), ``final_gap`` (m/s) and ``holds`` (bool).
+    """
+    v = result["v"][run]
+    late = result.time > t_after
+    negative = bool(np.all(v[late] < 0))
+    gap = float(abs(v[-1] - result["v_r"][run][-1]))
+    return {"negative_after": negative, "final_gap": gap, "holds": negative and gap < tolerance}

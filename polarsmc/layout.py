@@ -1,0 +1,100 @@
+"""Named data passed between Python and the compiled loop.
+
+* :class:`LawGains` -- one run's controller gains, as the compiled laws take them;
+* :class:`KernelOptions` -- the options every run of a batch shares, with integer enums
+  (:mod:`polarsmc.enums`) for the discrete choices;
+* :data:`STATE` -- the per-run state carried from one block of steps to the next;
+* :data:`TALLY` -- the per-run running metrics (peaks, integrals, settling bookkeeping);
+* :data:`SIGNALS` -- the recorded signals, one name per column, and :data:`SIGNAL`, the
+  record type the loop writes them through.
+
+All are NamedTuples or NumPy structured dtypes, which numba compiles to fixed offsets: the
+loop reads ``st.rho`` and ``opt.rho_eps``, never an index constant into a float vector.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+__all__ = ["LawGains", "KernelOptions", "GAINS", "STATE", "TALLY", "SIGNALS", "SIGNAL"]
+
+
+class LawGains(NamedTuple):
+    """Gains of the laws (17)/(20), (32)/(33), (34)/(35) for one run."""
+
+    k0: float
+    k1: float
+    k2: float
+    k3: float
+    k3_heading: float
+    q1: float
+    q2: float
+    p1: float
+    p2: float
+
+
+class KernelOptions(NamedTuple):
+    """Options shared by the runs of a batch (see :class:`polarsmc.params.Options`)."""
+
+    dt: float               #: control period (s)
+    substeps: int           #: integration steps per control period
+    signum: int             #: :class:`~polarsmc.enums.Signum`
+    width: float            #: boundary-layer width of sat
+    derivative: int         #: :class:`~polarsmc.enums.Derivative`
+    det_tol: float
+    rho_eps: float
+    origin: int             #: :class:`~polarsmc.enums.Origin`
+    controller: int         #: :class:`~polarsmc.enums.Controller`
+    diverge_bound: float
+    settle_distance: float
+    settle_heading: float
+    g1: float               #: input gain on u1 (model error)
+    g2: float               #: input gain on u2
+    enter_distance: float   #: supervisor thresholds (Table I)
+    exit_distance: float
+    enter_speed: float
+    still_speed: float
+    brake: bool
+    n_surface: bool
+    kx: float               #: Kanayama baseline gains
+    ky: float
+    kth: float
+    kv: float
+
+
+#: Per-run state carried between blocks of control steps.
+STATE = np.dtype([
+    ("x", "f8"), ("y", "f8"), ("theta", "f8"), ("v", "f8"), ("omega", "f8"),
+    ("rho", "f8"), ("phi", "f8"),
+    ("x_r", "f8"), ("y_r", "f8"), ("theta_r", "f8"), ("phi_r", "f8"),
+    ("frozen", "?"),          # the reference has stopped inside rho_eps (Section III)
+    ("mode", "i8"),           # enums.Mode
+    ("status", "i8"),         # enums.Status
+    ("done", "?"),            # the run has stopped
+    ("t_end", "f8"),          # last instant reached
+], align=True)
+
+#: Per-run running metrics (see :func:`polarsmc.metrics.summary_records`).
+TALLY = np.dtype([
+    ("peak_distance", "f8"), ("peak_heading", "f8"),
+    ("iae", "f8"), ("ise", "f8"), ("effort", "f8"),
+    ("tv_v", "f8"), ("tv_omega", "f8"), ("prev_v", "f8"), ("prev_omega", "f8"),
+    ("switches", "i8"),
+    ("unsettled_distance", "f8"), ("unsettled_heading", "f8"),
+    ("peak_u1", "f8"), ("peak_u2", "f8"),
+    ("time_heading", "f8"), ("min_det", "f8"),
+], align=True)
+
+#: Names of the recorded signals, in column order.
+SIGNALS = ("x", "y", "theta", "v", "omega", "rho", "phi",
+           "x_r", "y_r", "theta_r", "rho_r", "phi_r", "v_r", "omega_r",
+           "rho_e", "phi_e", "theta_e", "distance",
+           "u1", "u2", "s1", "s2", "s_theta", "det", "mode", "f1", "f2")
+
+#: One record of the signals, all float64, so that an array of them views as a float matrix.
+SIGNAL = np.dtype([(name, "f8") for name in SIGNALS])
+
+#: Per-run gains, one field per :class:`LawGains` entry.
+GAINS = np.dtype([(name, "f8") for name in LawGains._fields])

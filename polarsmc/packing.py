@@ -1,0 +1,112 @@
+"""From validated parameters to the named data of the compiled loop (:mod:`polarsmc.layout`).
+
+These are the only translations from the Python API's words (``"exact"``, ``"joint"``) to the
+kernel's integer codes; the book and the tests use them to call the compiled laws directly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .enums import Controller, Derivative, Origin, Signum
+from .layout import GAINS, STATE, TALLY, KernelOptions, LawGains
+from .params import Gains, Options, Switching
+
+__all__ = ["law_gains", "kernel_options", "gains_records", "initial_state", "segments",
+           "empty_tally"]
+
+
+def law_gains(gains: Gains) -> LawGains:
+    """The gains as the compiled laws take them.
+
+    Parameters
+    ----------
+    gains : Gains
+        Validated gains.
+
+    Returns
+    -------
+    LawGains
+
+    Examples
+    --------
+    >>> law_gains(Gains()).k0
+    1.1
+    """
+    return LawGains(*(float(getattr(gains, name)) for name in LawGains._fields))
+
+
+def kernel_options(options: Options | None = None,
+                   switching: Switching | None = None) -> KernelOptions:
+    """The options and supervisor thresholds as one :class:`~polarsmc.layout.KernelOptions`.
+
+    Parameters
+    ----------
+    options : Options, optional
+        Default ``Options()``.
+    switching : Switching, optional
+        Default ``Switching()``.
+
+    Returns
+    -------
+    KernelOptions
+
+    Examples
+    --------
+    >>> kernel_options(Options(derivative="exact")).derivative == Derivative.EXACT
+    True
+    """
+    o = Options() if options is None else options
+    sw = Switching() if switching is None else switching
+    kg = o.kanayama
+    return KernelOptions(
+        dt=o.dt, substeps=o.substeps, signum=int(Signum.from_name(o.signum)),
+        width=o.boundary_layer, derivative=int(Derivative.from_name(o.derivative)),
+        det_tol=o.det_tol, rho_eps=o.rho_eps, origin=int(Origin.from_name(o.origin)),
+        controller=int(Controller.from_name(o.controller)), diverge_bound=o.diverge_bound,
+        settle_distance=o.settle_distance, settle_heading=o.settle_heading,
+        g1=o.input_gain[0], g2=o.input_gain[1],
+        enter_distance=sw.enter_distance, exit_distance=sw.exit_distance,
+        enter_speed=sw.enter_speed, still_speed=sw.still_speed, brake=bool(sw.brake),
+        n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kg.kv)
+
+
+def gains_records(gains_list) -> np.ndarray:
+    """One :data:`~polarsmc.layout.GAINS` record per run."""
+    out = np.zeros(len(gains_list), dtype=GAINS)
+    for i, g in enumerate(gains_list):
+        out[i] = tuple(law_gains(g))
+    return out
+
+
+def initial_state(cases) -> np.ndarray:
+    """The :data:`~polarsmc.layout.STATE` of each case at t = 0."""
+    state = np.zeros(len(cases), dtype=STATE)
+    for i, c in enumerate(cases):
+        st = state[i:i + 1]
+        st["x"], st["y"], st["theta"] = c.robot.cartesian()
+        st["v"], st["omega"] = c.velocity
+        st["rho"], st["phi"] = c.robot.rho, c.robot.phi
+        st["x_r"], st["y_r"], st["theta_r"] = c.reference.start.cartesian()
+        st["phi_r"] = c.reference.start.phi
+    return state
+
+
+def segments(cases):
+    """The references' piecewise-constant profiles: ``(seg_t, seg_v, seg_w, n_seg)``."""
+    n_seg = np.array([len(c.reference.times) for c in cases], dtype=np.int64)
+    seg_t = np.zeros((len(cases), n_seg.max()))
+    seg_v = np.zeros_like(seg_t)
+    seg_w = np.zeros_like(seg_t)
+    for i, c in enumerate(cases):
+        m = n_seg[i]
+        seg_t[i, :m], seg_v[i, :m], seg_w[i, :m] = (c.reference.times, c.reference.v,
+                                                   c.reference.omega)
+    return seg_t, seg_v, seg_w, n_seg
+
+
+def empty_tally(n: int) -> np.ndarray:
+    """Zeroed running metrics for ``n`` runs (``min_det`` starts at +inf)."""
+    tally = np.zeros(n, dtype=TALLY)
+    tally["min_det"] = np.inf
+    return tally

@@ -1,0 +1,132 @@
+"""A symbolic derivation of ds/dt for the surfaces (17) and (32), checked against the laws.
+
+The surface is built in sympy from (13), (14) and (17)/(32), differentiated along the
+kinematics (11), the reference model (12) and the plant (22), and evaluated with the input
+that a law returns.  With the exact reading this must be the reaching law (26) with the
+disturbance amplified by ``I + k0 sgn(s_theta) g e_2^T``; with the kinematic reading, (26)
+plus the dropped term ``k0 sgn(s_theta) g u2``.  The signs of ``rho_e``, ``phi_e`` and
+``s_theta`` are held constant (the signum version, away from the switching lines), and the
+states are kept where no angle wraps.  Needs sympy (the ``book`` extra).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .controllers import g_vector, position_control, row_sign
+from .enums import Mode
+from .packing import kernel_options, law_gains
+from .params import Gains, Options
+
+__all__ = ["surface_rate", "check_position_law"]
+
+
+def surface_rate(kind: str = "M"):
+    """ds/dt of (17) (``kind="M"``) or (32) (``"N"``) along (11), (12), (22), in sympy.
+
+    Parameters
+    ----------
+    kind : {"M", "N"}
+        The surface.
+
+    Returns
+    -------
+    tuple
+        ``(symbols, s, s_dot, s_theta)``: the ordered argument symbols and the sympy
+        expressions of the surface (2 entries), its rate (2 entries) and ``s_theta``.
+    """
+    import sympy as sp
+
+    rc, pc, tc, v, w, rr, pr, tr = sp.symbols(
+        "rho_c phi_c theta_c v_c omega_c rho_r phi_r theta_r")
+    vr, wr, u1, u2, f1, f2 = sp.symbols("v_r omega_r u1 u2 f1 f2")
+    k0, k1, k2, k3 = sp.symbols("k0 k1 k2 k3", positive=True)
+    sr, sf, st = sp.symbols("sigma_rho sigma_phi sigma_theta")     # constant signs
+    sg = 1 if kind == "M" else -1
+    ac, ar = pc - tc, pr - tr
+    s_rho = v * sp.cos(ac) - vr * sp.cos(ar) + k1 * (rc - rr)
+    s_phi = -v * sp.sin(ac) / rc + vr * sp.sin(ar) / rr + k2 * (pc - pr)
+    s_th = (w - wr) + k3 * (tc - tr)
+    vec = sp.Matrix([s_rho + k0 * sr * st * s_th, s_phi + k0 / rc * sf * st * s_th, s_th])
+    mat = sp.Matrix([[sp.cos(ac), -rc * sp.sin(ac), 0],
+                     [sg * sp.sin(ac), sg * rc * sp.cos(ac), 1]])
+    s = mat * vec
+    states = [rc, pc, tc, v, w, rr, pr, tr]
+    rates = [v * sp.cos(ac), -v * sp.sin(ac) / rc, w, u1 - f1, u2 - f2,
+             vr * sp.cos(ar), -vr * sp.sin(ar) / rr, wr]
+    s_dot = [sum(sp.diff(si, x) * xd for x, xd in zip(states, rates)) for si in s]
+    symbols = states + [vr, wr, u1, u2, f1, f2, k0, k1, k2, k3, sr, sf, st]
+    return symbols, list(s), s_dot, s_th
+
+
+def check_position_law(n: int = 200, seed: int = 4, gains: Gains = Gains()) -> dict:
+    """Largest relative error of the compiled law (20)/(33) against the derivation.
+
+    Parameters
+    ----------
+    n : int
+        Random states per surface.
+    seed : int
+        Seed of the states.
+    gains : Gains
+        Gains of the law.
+
+    Returns
+    -------
+    dict
+        ``{kind: {"surface": e, "exact": e, "kinematic": e, "exact, f != 0": e}}``, each the
+        largest error over the states relative to ``1 + max |-Q s - P sgn s|``.
+    """
+    import sympy as sp
+
+    rng = np.random.default_rng(seed)
+    g = gains
+    Q, P = np.array([g.q1, g.q2]), np.array([g.p1, g.p2])
+    lg = law_gains(g)
+    worst = {}
+    for kind in ("M", "N"):
+        symbols, s_sym, sdot_sym, sth_sym = surface_rate(kind)
+        f_s, f_sdot = sp.lambdify(symbols, s_sym), sp.lambdify(symbols, sdot_sym)
+        f_sth = sp.lambdify(symbols, sth_sym)
+        mode = Mode.REVERSE if kind == "N" else Mode.POSITION
+        err = {"surface": 0.0, "exact": 0.0, "kinematic": 0.0, "exact, f != 0": 0.0}
+        checked = 0
+        while checked < n:
+            qc = rng.uniform([0.5, -2.5, -2.5], [40, 2.5, 2.5])
+            qr = rng.uniform([0.5, -2.5, -2.5], [40, 2.5, 2.5])
+            zc, zr = rng.normal(size=2) * 4, (rng.normal() * 6, rng.normal() * 0.5)
+            e = qc - qr
+            if np.abs(e[1:]).max() >= np.pi:
+                continue                    # keep the angle wrap out of the check
+            base = [*qc, *zc, *qr, *zr]
+            sth = f_sth(*base, 0, 0, 0, 0, g.k0, g.k1, g.k2, g.k3, 1, 1, 1)
+            signs = [np.sign(e[0]), np.sign(e[1]), np.sign(sth)]
+            args = (*qc, *zc, *qr, *zr, lg)
+            u1, u2, s1, s2, _, det = position_control(
+                *args, kernel_options(Options(derivative="exact", signum="sign")), mode)
+            if abs(det) < 0.05:
+                continue
+            k = [g.k0, g.k1, g.k2, g.k3, *signs]
+            s = np.array([s1, s2])
+            target = -Q * s - P * np.sign(s)
+            scale = 1 + np.abs(target).max()
+            s_chk = np.array(f_s(*base, 0, 0, 0, 0, *k))
+            err["surface"] = max(err["surface"], np.abs(s_chk - s).max() / scale)
+            sdot = np.array(f_sdot(*base, u1, u2, 0, 0, *k))
+            err["exact"] = max(err["exact"], np.abs(sdot - target).max() / scale)
+            gv = np.array(g_vector(qc[1] - qc[2], signs[0], signs[1], row_sign(mode)))
+            # the kinematic reading leaves k0 sgn(s_theta) g u2 in ds/dt
+            ku1, ku2 = position_control(
+                *args, kernel_options(Options(derivative="kinematic", signum="sign")), mode)[:2]
+            sdot_k = np.array(f_sdot(*base, ku1, ku2, 0, 0, *k))
+            err["kinematic"] = max(err["kinematic"], np.abs(
+                sdot_k - (target + g.k0 * signs[2] * gv * ku2)).max() / scale)
+            # with a disturbance, the exact reading sees (I + k0 sgn(s_theta) g e2^T) f
+            f = rng.uniform(-0.5, 0.5, size=2)
+            sdot_f = np.array(f_sdot(*base, u1, u2, *f, *k))
+            amplified = f + g.k0 * signs[2] * gv * f[1]
+            err["exact, f != 0"] = max(err["exact, f != 0"],
+                                       np.abs(sdot_f - (target - amplified)).max() / scale)
+            checked += 1
+        worst[kind] = err
+    return worst
