@@ -7,14 +7,19 @@ coordinates, as a tested package.
 ['ok']
 """
 
-from .case import Case
+from ._numba_cache import configure as _configure_cache
+
+CACHE_DIR = _configure_cache()          # before any compiled function is defined
+
+from .case import Case  # noqa: E402
+from .checks import Limits
 from .params import Disturbance, Gains, Options, ParameterError, Switching
 from .reference import Posture, Reference
 from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
 from .result import SimResult
 from .simulate import simulate
 
-__all__ = ["Case", "Disturbance", "Gains", "Options", "ParameterError", "Posture",
+__all__ = ["Case", "Disturbance", "Gains", "Limits", "Options", "ParameterError", "Posture",
            "Reference", "Scenario", "SimResult", "Switching", "scenario",
            "scenario5_toward_origin", "scenarios", "simulate"]
 __version__ = "0.1.0"

@@ -6,6 +6,7 @@ rule; past this module the compiled core assumes valid input.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from numbers import Integral
 
 import numpy as np
@@ -14,8 +15,8 @@ from .case import Case
 from .params import Disturbance, Gains, Options, ParameterError, Switching, check_positive, \
     show
 
-__all__ = ["as_cases", "as_gains", "as_seed_sequences", "as_block", "steps", "common_duration",
-           "defaults"]
+__all__ = ["Limits", "as_cases", "as_gains", "as_seed_sequences", "as_block", "steps",
+           "common_duration", "defaults", "within_limits"]
 
 
 def as_cases(cases) -> list:
@@ -101,7 +102,11 @@ def as_seed_sequences(seed, n: int) -> list:
 
 def steps(duration, dt, name) -> int:
     """``duration`` as a whole positive number of control periods ``dt``."""
-    n = int(round(duration / dt))
+    ratio = duration / dt
+    if not ratio < 2.0**62:
+        raise ParameterError(f"{name} / dt = {ratio:.3g} control periods is beyond any "
+                             "simulation; check dt and duration")
+    n = int(round(ratio))
     if n < 1 or abs(n * dt - duration) > 1e-9 * max(duration, 1.0):
         raise ParameterError(f"{name} must be a positive whole number of control periods "
                              f"dt={dt}, got {show(duration)}")
@@ -123,3 +128,52 @@ def as_block(block) -> int:
     if not _is_int(block) or block < 1:
         raise ParameterError(f"block must be an integer >= 1, got {show(block)}")
     return int(block)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Bounds checked before a simulation starts, so that a typo in ``dt`` or ``duration``
+    is refused at once instead of running for hours or failing on memory.
+
+    Parameters
+    ----------
+    max_steps : float or None
+        Largest number of robot-steps (runs x control periods).  The default, 1e10, is
+        about 20 minutes on a 2-core machine at the measured 9e6 robot-steps/s.
+        ``None`` lifts the bound.
+    max_bytes : float or None
+        Largest memory for the recorded signals and the disturbance buffer (bytes);
+        default 4 GiB.  ``None`` lifts the bound.
+
+    Examples
+    --------
+    >>> Limits().max_steps
+    10000000000.0
+    """
+
+    max_steps: float | None = 1e10
+    max_bytes: float | None = 4 * 2**30
+
+    def __post_init__(self):
+        for name in ("max_steps", "max_bytes"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+
+
+def within_limits(limits: Limits, n_runs: int, n_steps: int, n_rec: int, block: int):
+    """Refuse a simulation whose estimated size breaks ``limits``."""
+    from .layout import SIGNALS
+
+    steps = n_runs * n_steps
+    if limits.max_steps is not None and steps > limits.max_steps:
+        raise ParameterError(
+            f"the simulation would take {steps:.3g} robot-steps ({n_runs} runs x {n_steps:.3g}"
+            f" control periods), beyond the limit of {limits.max_steps:.3g}; check dt and "
+            "duration, or pass limits=Limits(max_steps=None) to lift it")
+    need = 8.0 * n_runs * ((max(n_rec, 1) + 1) * len(SIGNALS) + 2 * min(block, n_steps))
+    if limits.max_bytes is not None and need > limits.max_bytes:
+        raise ParameterError(
+            f"the simulation would need {need / 2**30:.3g} GiB for its records, beyond the "
+            f"limit of {limits.max_bytes / 2**30:.3g} GiB; record less often "
+            "(record_interval), keep only the summary (record_interval=None), or pass "
+            "limits=Limits(max_bytes=None) to lift it")

@@ -9,6 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import re
+import signal
 import sys
 from pathlib import Path
 
@@ -21,32 +24,39 @@ class UsageError(Exception):
     """Bad command-line input; reported as one line, exit status 2."""
 
 
+class Terminated(BaseException):
+    """SIGTERM arrived; unwinds like KeyboardInterrupt so that temporary files go."""
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage block
         raise UsageError(message)
 
 
+#: A number as a person types it: ASCII digits, no underscores, no "inf" or "nan".
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", re.ASCII)
+
+
+def _float(text: str, what: str) -> float:
+    if text.strip().lower().lstrip("+-") in ("nan", "inf", "infinity"):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}")
+    if not _NUMBER.fullmatch(text.strip()):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text[:40]!r}")
+    x = float(text)
+    if not math.isfinite(x):             # 1e999
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}")
+    return x
+
+
 def _triple(text: str):
     parts = text.split(",")
     if len(parts) != 3:
-        raise argparse.ArgumentTypeError(f"expected RHO,PHI,THETA, got {text!r}")
-    try:
-        vals = tuple(float(p) for p in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected three numbers RHO,PHI,THETA, got {text!r}")
-    if not all(math.isfinite(v) for v in vals):
-        raise argparse.ArgumentTypeError(f"RHO,PHI,THETA must be finite, got {text!r}")
-    return vals
+        raise argparse.ArgumentTypeError(f"expected RHO,PHI,THETA, got {text[:40]!r}")
+    return tuple(_float(p, "three numbers RHO,PHI,THETA") for p in parts)
 
 
 def _number(text: str):
-    try:
-        x = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}")
-    if not math.isfinite(x):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return x
+    return _float(text, "a number")
 
 
 def _scenario_arg(text: str):
@@ -54,21 +64,27 @@ def _scenario_arg(text: str):
         return "all"
     if text in {"1", "2", "3", "4", "5", "6"}:
         return int(text)
-    raise argparse.ArgumentTypeError(f"scenario must be 1-6 or 'all', got {text!r}")
+    raise argparse.ArgumentTypeError(f"scenario must be 1-6 or 'all', got {text[:40]!r}")
 
 
 def _seed(text: str):
-    try:
-        s = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0, got {text!r}")
-    if s < 0:
-        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0, got {text!r}")
-    return s
+    if not re.fullmatch(r"\d+", text, re.ASCII):
+        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0, got {text[:40]!r}")
+    return int(text)
+
+
+def _join_negative_triples(argv):
+    """``--reference -5,0,1`` would read -5,0,1 as a flag: join it to its option."""
+    out = list(argv)
+    for i in range(len(out) - 1):
+        if out[i] in ("--reference", "--robot") and re.fullmatch(r"-[\d.][^ ]*", out[i + 1]):
+            out[i:i + 2] = [f"{out[i]}={out[i + 1]}", ""]
+    return [a for a in out if a != ""]
 
 
 def _parser() -> _Parser:
     p = _Parser(prog="polarsmc", description="Chwa (2004) sliding-mode tracking, reproduced.")
+    p.add_argument("--version", action="version", version=f"polarsmc {_version()}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="simulate a scenario of Table II or a custom case")
     run.add_argument("--scenario", type=_scenario_arg, help="1-6 or 'all'")
@@ -85,6 +101,8 @@ def _parser() -> _Parser:
     run.add_argument("--k0", type=_number, default=1.1, help="k0 > 1 (1.1)")
     run.add_argument("--csv", type=Path, help="write the time series to this CSV file")
     run.add_argument("--json", action="store_true", help="print one JSON object per run")
+    run.add_argument("--no-limits", action="store_true",
+                     help="lift the bounds on steps and memory checked before running")
     rep = sub.add_parser("reproduce", help="the six scenarios as CSV, a summary and figures")
     rep.add_argument("--out", type=Path, required=True, help="output directory")
     rep.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
@@ -117,7 +135,30 @@ def _record(row, number):
     return out
 
 
+def _fmt(x) -> str:
+    return "nan" if x is None else f"{x:.4g}"
+
+
+def _record_interval(dt: float, duration: float) -> float:
+    """10 ms, or the nearest whole number of control periods, within the horizon."""
+    n_steps = max(1, round(duration / dt))
+    return dt * max(1, min(round(0.01 / dt), n_steps))
+
+
+def _writable_dir(path: Path) -> None:
+    """Refuse early, creating nothing, if ``path``'s directory cannot take a new file."""
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"cannot write {path}: no such directory {parent}")
+    if path.is_dir():
+        raise UsageError(f"cannot write {path}: it is a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {path}: permission denied")
+
+
 def _run(args) -> int:
+    from .checks import Limits
+    from .files import atomic_file
     from .params import Disturbance, Gains, Options
     from .simulate import simulate
 
@@ -126,12 +167,15 @@ def _run(args) -> int:
     dist = Disturbance(kind="none") if args.no_disturbance else Disturbance()
     duration = args.duration if args.duration is not None else cases[0].duration
     if args.csv is not None:
-        _check_writable(args.csv)
+        _writable_dir(args.csv)
     result = simulate(cases, gains=Gains(k0=args.k0), options=options, disturbance=dist,
                       seed=args.seed, duration=duration,
-                      record_interval=0.01 if args.csv is not None and duration >= 0.01 else None)
+                      limits=Limits(None, None) if args.no_limits else None,
+                      record_interval=(_record_interval(args.dt, duration)
+                                       if args.csv is not None else None))
     if args.csv is not None:
-        result.to_frame().to_csv(args.csv, index=False)
+        with atomic_file(args.csv) as tmp:
+            result.to_frame().to_csv(tmp, index=False)
     rows = result.summary_records()
     numbers = [getattr(c, "number", None) for c in cases]
     records = [_record(r, n) for r, n in zip(rows, numbers)]
@@ -141,32 +185,36 @@ def _run(args) -> int:
     else:
         for r in records:
             name = f"scenario {r['scenario']}" if r["scenario"] else "custom"
-            print(f"{name}: status={r['status']} position_error={r['position_error']:.4g} m "
-                  f"heading_error={r['heading_error']:.4g} rad final_v={r['final_v']:.4g} "
-                  f"final_omega={r['final_omega']:.4g} mode_switches={r['mode_switches']}")
+            print(f"{name}: status={r['status']} "
+                  f"position_error={_fmt(r['position_error'])} m "
+                  f"heading_error={_fmt(r['heading_error'])} rad "
+                  f"final_v={_fmt(r['final_v'])} final_omega={_fmt(r['final_omega'])} "
+                  f"mode_switches={r['mode_switches']}")
+    sys.stdout.flush()
     return 0
 
 
-def _check_writable(path: Path):
-    try:
-        with open(path, "a"):
-            pass
-    except OSError as exc:
-        raise UsageError(f"cannot write {path}: {exc.strerror}") from None
-
-
 def _reproduce(args) -> int:
+    from .files import atomic_directory, is_output_directory
+
     out = args.out
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"cannot create {out}: {exc.strerror}") from None
-    _check_writable(out / "summary.csv")
+    if str(out).strip() == "":
+        raise UsageError("--out must name a directory, got ''")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not is_output_directory(out):
+        raise UsageError(f"--out {out} is a non-empty directory that polarsmc did not "
+                         "write (no manifest.json); choose a new or an earlier output "
+                         "directory")
+    existing = next(p for p in (out, *out.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {out}: permission denied")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from . import __version__
     from .plotting import scenario_figure
     from .scenarios import scenarios
     from .simulate import simulate
@@ -174,24 +222,87 @@ def _reproduce(args) -> int:
     cases = scenarios()
     result = simulate(cases, seed=args.seed)
     frame = result.to_frame()
-    for i, c in enumerate(cases):
-        frame[frame["run"] == i].to_csv(out / f"scenario_{c.number}.csv", index=False)
-        fig = scenario_figure(result, run=i)
-        fig.savefig(out / f"scenario_{c.number}.png", dpi=120)
-        plt.close(fig)
-    result.summary().to_csv(out / "summary.csv", index=False)
-    print(f"wrote 6 scenarios, summary.csv and 6 figures to {out}")
+    summary = result.summary()
+    summary.insert(0, "seed", args.seed)
+    record = {"command": "polarsmc reproduce", "seed": args.seed, "version": __version__,
+              "options": _describe(result.options), "switching": _describe(result.switching),
+              "disturbance": _describe(result.disturbance)}
+    summary["options"] = json.dumps(record["options"], sort_keys=True)
+    with atomic_directory(out, record) as tmp:
+        for i, c in enumerate(cases):
+            frame[frame["run"] == i].to_csv(tmp / f"scenario_{c.number}.csv", index=False)
+            fig = scenario_figure(result, run=i)
+            fig.savefig(tmp / f"scenario_{c.number}.png", dpi=120)
+            plt.close(fig)
+        summary.to_csv(tmp / "summary.csv", index=False)
+    print(f"wrote 6 scenarios, summary.csv, 6 figures and manifest.json to {out}")
+    sys.stdout.flush()
     return 0
 
 
-def main(argv=None) -> int:
-    """Entry point of the ``polarsmc`` console script."""
+def _describe(obj) -> dict:
+    from dataclasses import asdict
+
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(obj).items()}
+
+
+def _version() -> str:
     try:
-        args = _parser().parse_args(argv)
+        from importlib.metadata import version
+
+        return version("polarsmc")
+    except Exception:  # noqa: BLE001 - not installed: the source tree's own
+        return "unknown"
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+def _error(message: str, status: int) -> int:
+    try:
+        print(f"polarsmc: {message}", file=sys.stderr)
+    except OSError:
+        pass
+    return status
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``polarsmc`` console script.
+
+    Exit status: 0 done; 2 bad input or an output that cannot be written (one line on
+    stderr); 130 interrupted (SIGINT), 143 terminated (SIGTERM), leaving no partial file
+    under a final name.  A closed stdout (``polarsmc run ... | head``) ends quietly.
+    """
+    called = argv is not None          # from Python: put SIGTERM back afterwards
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:                 # not the main thread: leave SIGTERM alone
+        previous = None
+    try:
+        args = _parser().parse_args(_join_negative_triples(argv))
         return _run(args) if args.command == "run" else _reproduce(args)
     except (UsageError, ParameterError) as exc:
-        print(f"polarsmc: error: {exc}", file=sys.stderr)
-        return 2
+        return _error(f"error: {exc}", 2)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)       # the reader has gone: stop quietly
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        where = f" {exc.filename}" if exc.filename else ""
+        return _error(f"error: cannot write{where}: {exc.strerror or exc}", 2)
+    except KeyboardInterrupt:
+        return _error("interrupted; no partial output was left", 130)
+    except Terminated:
+        return _error("terminated; no partial output was left", 143)
+    finally:
+        if called:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
+        else:                           # the work is done: a late signal changes nothing
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
 if __name__ == "__main__":  # pragma: no cover

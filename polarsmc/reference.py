@@ -16,7 +16,7 @@ from .kinematics import polar_rates, polar_to_cartesian
 from .params import ParameterError, check_finite, show
 
 __all__ = ["Posture", "Reference", "reference_rates", "reference_accelerations",
-           "reference_step", "segment_velocity", "closed_form"]
+           "reference_step", "sinc_half", "segment_velocity", "closed_form"]
 
 
 @dataclass(frozen=True)
@@ -153,9 +153,38 @@ def reference_accelerations(rho_r, phi_r, theta_r, v_r, omega_r):
 
 
 @njit(cache=True)
+def sinc_half(omega, h):
+    """``sin(omega h / 2) / (omega h / 2)``, 1 at ``omega h = 0``: accurate for every
+    ``omega``, subnormal ones included (``sin(x) / x`` loses nothing for small ``x``).
+
+    Parameters
+    ----------
+    omega, h : float
+        Rate and step.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> sinc_half(0.0, 1e-3), sinc_half(1e-320, 1e-3), round(sinc_half(np.pi, 1.0), 6)
+    (1.0, 1.0, 0.63662)
+    """
+    half = 0.5 * omega * h
+    if half == 0.0:
+        return 1.0
+    return np.sin(half) / half
+
+
+@njit(cache=True)
 def reference_step(x_r, y_r, theta_r, v_r, omega_r, h):
     """Exact step of the reference model (12), written in Cartesian form, over ``h`` with
     ``v_r``, ``omega_r`` constant: a straight segment or a circular arc.
+
+    The chord of the arc is written as ``v h sinc(omega h / 2)`` along the mean heading
+    ``theta + omega h / 2``, which equals ``v / omega (sin(theta') - sin(theta))`` (and the
+    cosine form) but does not cancel catastrophically as ``omega -> 0``.
 
     Parameters
     ----------
@@ -171,11 +200,9 @@ def reference_step(x_r, y_r, theta_r, v_r, omega_r, h):
     tuple of float
         The posture after ``h``.
     """
-    if omega_r == 0.0:
-        return x_r + v_r * h * np.cos(theta_r), y_r + v_r * h * np.sin(theta_r), theta_r
-    theta_new = theta_r + omega_r * h
-    return (x_r + v_r / omega_r * (np.sin(theta_new) - np.sin(theta_r)),
-            y_r - v_r / omega_r * (np.cos(theta_new) - np.cos(theta_r)), theta_new)
+    chord = v_r * h * sinc_half(omega_r, h)
+    mid = theta_r + 0.5 * omega_r * h
+    return x_r + chord * np.cos(mid), y_r + chord * np.sin(mid), theta_r + omega_r * h
 
 
 @njit(cache=True)

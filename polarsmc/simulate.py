@@ -14,13 +14,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from . import checks
+from ._numba_cache import call_recovering
 from .case import Case
 from .disturbance import fill, streams
 from .enums import Status
 from .layout import SIGNAL, SIGNALS
 from .loop import run_block
 from .packing import empty_tally, gains_records, initial_state, kernel_options, segments
-from .params import Disturbance, Gains, Options, Switching, check_positive
+from .params import Disturbance, Gains, Options, ParameterError, Switching, check_positive
 from .result import SimResult
 
 __all__ = ["Case", "SimResult", "simulate"]
@@ -34,7 +35,8 @@ def _signal_matrix(records: np.ndarray) -> np.ndarray:
 def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
              options: Options | None = None, switching: Switching | None = None,
              disturbance: Disturbance | None = None, seed=0, duration: float | None = None,
-             record_interval: float | None = 0.01, block: int = 2000) -> SimResult:
+             record_interval: float | None = 0.01, block: int = 2000,
+             limits: checks.Limits | None = None) -> SimResult:
     """Simulate the closed loop of Table I for one case or a batch of cases.
 
     Parameters
@@ -61,6 +63,10 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         summary (the integration step is unaffected).
     block : int
         Control steps per call into the compiled loop (memory for the disturbance draws).
+    limits : Limits, optional
+        Bounds on the number of robot-steps and the memory, checked before anything runs
+        (default :class:`~polarsmc.checks.Limits`: 1e10 steps, 4 GiB);
+        ``Limits(None, None)`` lifts them.
 
     Returns
     -------
@@ -88,6 +94,10 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
                                  "record_interval")
         n_rec = n_steps // rec_every + 1
     block = checks.as_block(block)
+    limits = checks.Limits() if limits is None else limits
+    if not isinstance(limits, checks.Limits):
+        raise ParameterError("limits must be a Limits")
+    checks.within_limits(limits, n, n_steps, n_rec, block)
 
     state = initial_state(cases)
     seg_t, seg_v, seg_w, n_seg = segments(cases)
@@ -104,8 +114,8 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
         fill(dist, gens, m, disturbance)
-        run_block(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
-                  n_seg, dist, tally, rec, final)
+        call_recovering(run_block, k, k_stop, n_steps, rec_every, state, gains_rec, opt,
+                        seg_t, seg_v, seg_w, n_seg, dist, tally, rec, final)
         k = k_stop + 1
 
     time = np.arange(n_rec) * (rec_every * dt) if n_rec else np.zeros(0)

@@ -95,11 +95,18 @@ def test_reproduce_writes_csv_summary_and_figures(tmp_path, capsys):
     assert code == 0, err
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == sorted([f"scenario_{n}.{e}" for n in range(1, 7) for e in ("csv", "png")]
-                           + ["summary.csv"])
+                           + ["summary.csv", "manifest.json"])
     import pandas as pd
+
+    from polarsmc.files import sha256
 
     summary = pd.read_csv(tmp_path / "summary.csv")
     assert summary["status"].tolist() == ["ok"] * 6
+    assert summary["seed"].tolist() == [0] * 6 and "options" in summary
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert manifest["seed"] == 0 and manifest["options"]["dt"] == 0.001
+    assert set(manifest["files"]) == set(names) - {"manifest.json"}
+    assert all(sha256(tmp_path / n) == h for n, h in manifest["files"].items())
     assert (tmp_path / "scenario_1.png").stat().st_size > 20_000
 
 

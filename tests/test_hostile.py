@@ -1,0 +1,232 @@
+"""The command line and the API under hostile input and faults: every class of the
+reliability review, each ending in a clear status and leaving no partial file."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from polarsmc import Limits, Options, ParameterError, scenario, simulate
+from polarsmc.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+CLI = [sys.executable, "-m", "polarsmc"]
+CUSTOM = ["run", "--vr", "1", "--wr", "0", "--reference", "5,0,1"]
+
+
+def _cli(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _one_line_error(code, out, err, status=2):
+    assert code == status, (code, err)
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("polarsmc: "), err
+    assert "Traceback" not in err
+
+
+BAD_NUMBERS = ["١", "1_0", "", " ", "nan", "-inf", "1e999", "0x10", "1,5", "1e", "--",
+               "५", "1.2.3", "1e5e5", "½"]
+
+
+@pytest.mark.parametrize("flag", ["--vr", "--wr", "--dt", "--duration", "--k0"])
+@pytest.mark.parametrize("text", BAD_NUMBERS)
+def test_numbers_are_ascii_decimals(flag, text, capsys):
+    args = CUSTOM + ["--robot=3,1,0", flag, text]
+    _one_line_error(*_cli(args, capsys))
+
+
+@pytest.mark.parametrize("text", ["١,0,0", "1_0,0,0", "1,2", "1,2,3,4", "a,b,c", "nan,0,0"])
+def test_postures_are_three_ascii_numbers(text, capsys):
+    _one_line_error(*_cli(CUSTOM + ["--robot", text], capsys))
+
+
+@pytest.mark.parametrize("seed", ["-1", "1.5", "١", "1_0", "x"])
+def test_seed_is_a_plain_integer(seed, capsys):
+    _one_line_error(*_cli(["run", "--scenario", "1", "--seed", seed], capsys))
+
+
+def test_a_negative_first_number_is_a_value_not_a_flag(capsys):
+    code, out, err = _cli(["run", "--vr", "1", "--wr", "0", "--reference", "-5,0,1",
+                           "--robot", "3,1,0", "--duration", "1", "--json"], capsys)
+    assert code == 2 and "rho must be >= 0" in err          # parsed, then validated
+    code, out, err = _cli(["run", "--vr", "1", "--wr", "0", "--reference", "5,-0.5,1",
+                           "--robot", "-3e-0,1,0"], capsys)
+    assert code == 2 and "rho must be >= 0" in err
+    code, out, err = _cli(["run", "--vr", "-1", "--wr", "-0.1", "--reference", "5,-0.5,1",
+                           "--robot", "3,-1,-0.2", "--duration", "1", "--json"], capsys)
+    assert code == 0 and json.loads(out)["status"] == "ok"
+
+
+LIMITS = [["--dt", "1e-12"], ["--duration", "1e9"], ["--dt", "1e-300"], ["--dt", "2e-18"],
+          ["--duration", "1e6", "--csv", "x.csv"], ["--duration", "1e300"]]
+
+
+@pytest.mark.parametrize("extra", LIMITS, ids=lambda a: " ".join(a))
+def test_too_big_is_refused_before_work_starts(extra, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    t0 = time.perf_counter()
+    code, out, err = _cli(["run", "--scenario", "1"] + extra, capsys)
+    _one_line_error(code, out, err)
+    assert time.perf_counter() - t0 < 5.0
+    assert "limit" in err or "beyond any simulation" in err
+    assert list(tmp_path.iterdir()) == []                   # nothing created
+
+
+def test_no_limits_lifts_the_bound(capsys):
+    code, out, err = _cli(["run", "--scenario", "1", "--duration", "2", "--dt", "1e-6",
+                           "--no-limits", "--json"], capsys)
+    assert code == 0, err
+
+
+def test_api_limits_and_memory():
+    with pytest.raises(ParameterError, match="GiB"):
+        simulate(scenario(1), record_interval=1e-3, duration=1e5)
+    with pytest.raises(ParameterError, match="GiB"):
+        simulate([scenario(1)] * 50_000)
+    with pytest.raises(ParameterError, match="robot-steps"):
+        simulate(scenario(1), options=Options(dt=1e-9))
+    r = simulate(scenario(1), duration=0.01, options=Options(dt=1e-8),
+                 limits=Limits(max_steps=None), record_interval=None)
+    assert r.status == ["ok"]
+    with pytest.raises(ParameterError, match="limits must be a Limits"):
+        simulate(scenario(1), limits=(1, 2))
+
+
+@pytest.mark.parametrize("extra", [["--duration", "0.005"], ["--dt", "0.02"],
+                                   ["--dt", "0.003", "--duration", "0.009"]])
+def test_csv_for_short_or_coarse_runs(extra, tmp_path, capsys):
+    import pandas as pd
+
+    csv = tmp_path / "x.csv"
+    code, out, err = _cli(["run", "--scenario", "1", "--csv", str(csv)] + extra, capsys)
+    assert code == 0, err
+    frame = pd.read_csv(csv)
+    assert len(frame) >= 1 and frame["t"].iloc[0] == 0.0
+
+
+@pytest.mark.parametrize("target", ["/dev/full", "/nonexistent/dir/x.csv", "DIR"])
+def test_unwritable_csv_is_one_line(target, tmp_path, capsys):
+    target = str(tmp_path) if target == "DIR" else target
+    _one_line_error(*_cli(["run", "--scenario", "1", "--duration", "1", "--csv", target],
+                          capsys))
+
+
+@pytest.mark.parametrize("out", ["", " ", "FILE", "FOREIGN", "."])
+def test_reproduce_refuses_unsafe_outputs(out, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "notes.txt").write_text("mine")
+    (tmp_path / "FILE").write_text("a file")
+    (tmp_path / "FOREIGN").mkdir()
+    (tmp_path / "FOREIGN" / "data.csv").write_text("mine too")
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    _one_line_error(*_cli(["reproduce", "--out", out], capsys))
+    assert sorted(p.name for p in tmp_path.rglob("*")) == before
+
+
+def test_non_finite_metrics_in_text_output(capsys):
+    code, out, err = _cli(["run", "--vr", "1", "--wr", "0", "--reference", "5,0,0",
+                           "--robot=1e200,0,0", "--duration", "1"], capsys)
+    assert code == 0, err
+    assert "status=diverged" in out and "nan" in out
+
+
+def _subprocess(args, **kw):
+    env = dict(os.environ, PYTHONWARNINGS="ignore")
+    return subprocess.run(CLI + args, capture_output=True, text=True, env=env, cwd=ROOT, **kw)
+
+
+def test_version_and_help_from_python_m():
+    r = _subprocess(["--version"])
+    assert r.returncode == 0 and r.stdout.strip().startswith("polarsmc 0.")
+    r = _subprocess(["--help"])
+    assert r.returncode == 0 and "reproduce" in r.stdout
+
+
+def test_full_stdout_and_closed_pipe():
+    with open("/dev/full", "w") as full:
+        r = subprocess.run(CLI + ["run", "--scenario", "1", "--duration", "1", "--json"],
+                           stdout=full, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+    p = subprocess.Popen(CLI + ["run", "--scenario", "all", "--duration", "1"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    p.stdout.close()                                       # the reader goes away at once
+    err = p.stderr.read().decode()
+    p.stderr.close()
+    assert p.wait() == 0 and "Traceback" not in err and "BrokenPipe" not in err
+
+
+def _interrupt_after(args, sig, delay):
+    p = subprocess.Popen(CLI + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, cwd=ROOT)
+    time.sleep(delay)
+    p.send_signal(sig)
+    out, err = p.communicate(timeout=120)
+    return p.returncode, err
+
+
+@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.parametrize("delay", [1.5, 3.0])
+def test_interrupted_csv_leaves_the_old_file_or_the_whole_new_one(sig, status, delay,
+                                                                  tmp_path):
+    """A 240 s horizon takes about 6 s here (most of it writing 70 MB of CSV), so the
+    signal lands while simulating or while writing; either way the good file survives."""
+    csv = tmp_path / "x.csv"
+    csv.write_text("t,x\n0,1\n")
+    good = csv.read_bytes()
+    code, err = _interrupt_after(["run", "--scenario", "all", "--duration", "240", "--csv",
+                                  str(csv)], sig, delay)
+    assert "Traceback" not in err
+    assert code in (0, status), err
+    if code == status:                              # interrupted: the old file is intact
+        assert csv.read_bytes() == good
+        assert err.strip().startswith("polarsmc: ") and err.count("\n") == 1
+    else:                                           # finished first: the whole new file
+        import pandas as pd
+
+        assert len(pd.read_csv(csv, usecols=["t"])) == 6 * 24001
+    assert [p.name for p in tmp_path.iterdir()] == ["x.csv"]        # no temporary left
+
+
+@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.parametrize("delay", [2.0, 5.0])
+def test_interrupted_reproduce_is_all_or_nothing(sig, status, delay, tmp_path):
+    out = tmp_path / "out"
+    first = _subprocess(["reproduce", "--out", str(out), "--seed", "0"])
+    assert first.returncode == 0, first.stderr
+    manifest0 = (out / "manifest.json").read_text()
+    code, err = _interrupt_after(["reproduce", "--out", str(out), "--seed", "5"], sig, delay)
+    assert "Traceback" not in err and code in (0, status), err
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["seed"] == (0 if code == status else 5)
+    if code == status:
+        assert (out / "manifest.json").read_text() == manifest0
+    from polarsmc.files import sha256
+
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(list(manifest["files"]) + ["manifest.json"])
+    assert all(sha256(out / n) == h for n, h in manifest["files"].items())
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]          # no temporary left
+
+
+def test_api_cases_seed_and_block_hostile_values():
+    for bad in (dict(seed=True), dict(seed=1.5), dict(seed="1"), dict(seed=[1, -1]),
+                dict(block=0), dict(block=2.0), dict(block=True), dict(duration="1"),
+                dict(duration=float("nan")), dict(record_interval=0.0),
+                dict(record_interval=float("inf"))):
+        with pytest.raises(ParameterError):
+            simulate(scenario(1), **bad)
+    with pytest.raises(ParameterError):
+        simulate("Scenario 1")
+    with pytest.raises(ParameterError):
+        simulate([scenario(1), "x"])
+    assert simulate(scenario(1), duration=0.1, block=np.int64(7),
+                    record_interval=None).status == ["ok"]
