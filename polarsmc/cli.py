@@ -99,6 +99,11 @@ def _parser() -> _Parser:
     run.add_argument("--derivative", choices=("exact", "kinematic"), default="kinematic",
                      help="reading of d/dt|s_theta| in (20)/(33)")
     run.add_argument("--k0", type=_number, default=1.1, help="k0 > 1 (1.1)")
+    run.add_argument("--system", choices=("sampled", "continuous"), default="sampled",
+                     help="the law sampled every dt (default), or evaluated at every "
+                          "instant and integrated adaptively")
+    run.add_argument("--rtol", type=_number, default=1e-6,
+                     help="relative tolerance of the continuous system (1e-6)")
     run.add_argument("--csv", type=Path, help="write the time series to this CSV file")
     run.add_argument("--json", action="store_true", help="print one JSON object per run")
     run.add_argument("--no-limits", action="store_true",
@@ -163,7 +168,8 @@ def _run(args) -> int:
     from .simulate import simulate
 
     cases = _cases(args)
-    options = Options(dt=args.dt, derivative=args.derivative)
+    options = Options(dt=args.dt, derivative=args.derivative, system=args.system,
+                      rtol=args.rtol, atol=args.rtol * 1e-3)
     dist = Disturbance(kind="none") if args.no_disturbance else Disturbance()
     duration = args.duration if args.duration is not None else cases[0].duration
     if args.csv is not None:

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller"]
+__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System"]
 
 
 class _Named(IntEnum):
@@ -60,6 +60,7 @@ class Status(_Named):
     OK = 0          #: reached the horizon with finite, bounded state and input
     DIVERGED = 1    #: state or input non-finite or beyond ``Options.diverge_bound``
     SINGULAR = 2    #: the exact reading's determinant fell below ``Options.det_tol``
+    STALLED = 3     #: the continuous system's adaptive step fell below its floor
 
 
 class Signum(_Named):
@@ -89,3 +90,10 @@ class Controller(_Named):
 
     CHWA = 0        #: Table I's three sliding-mode controllers
     KANAYAMA = 1    #: the classical baseline of :mod:`polarsmc.baselines`
+
+
+class System(_Named):
+    """Which closed loop is simulated."""
+
+    SAMPLED = 0     #: the law sampled every dt with a zero-order hold
+    CONTINUOUS = 1  #: the law at every instant, adaptive Dormand-Prince 5(4)

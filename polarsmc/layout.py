@@ -62,6 +62,11 @@ class KernelOptions(NamedTuple):
     ky: float
     kth: float
     kv: float
+    system: int             #: :class:`~polarsmc.enums.System`
+    rtol: float             #: continuous system: tolerances and largest step
+    atol: float
+    max_step: float
+    disturbed: bool         #: the disturbance is not zero (its hold instants bound steps)
 
 
 #: Per-run state carried between blocks of control steps.
@@ -74,6 +79,8 @@ STATE = np.dtype([
     ("status", "i8"),         # enums.Status
     ("done", "?"),            # the run has stopped
     ("t_end", "f8"),          # last instant reached
+    ("t", "f8"),              # continuous system: where the integration stands
+    ("h", "f8"),              # continuous system: the next step to try
 ], align=True)
 
 #: Per-run running metrics (see :func:`polarsmc.metrics.summary_records`).

@@ -35,19 +35,18 @@ def _law_gains(g):
 
 
 @njit(cache=True, inline="always")
-def _control(mode, st, rho_r, v_r, omega_r, gains, opt):
+def _control(mode, x, y, theta, v, omega, rho, phi, x_r, y_r, theta_r, phi_r, rho_r, v_r,
+             omega_r, gains, opt):
     """The input of ``mode``'s law: ``(u1, u2, s1, s2, s_theta, det)``."""
     if mode == Mode.BASELINE:
-        u1, u2 = kanayama_control(st.x, st.y, st.theta, st.v, st.omega, st.x_r, st.y_r,
-                                  st.theta_r, v_r, omega_r, opt)
+        u1, u2 = kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r,
+                                  opt)
         return u1, u2, 0.0, 0.0, 0.0, 1.0
     if mode == Mode.HEADING:
-        u1, u2, s_theta = heading_control(st.theta, st.v, st.omega, st.theta_r, v_r, omega_r,
-                                          gains, opt)
+        u1, u2, s_theta = heading_control(theta, v, omega, theta_r, v_r, omega_r, gains, opt)
         return u1, u2, 0.0, s_theta, s_theta, 1.0
-    return position_control(st.rho, st.phi, st.theta, st.v, st.omega,
-                            max(rho_r, opt.rho_eps), st.phi_r, st.theta_r, v_r, omega_r,
-                            gains, opt, mode)
+    return position_control(rho, phi, theta, v, omega, max(rho_r, opt.rho_eps), phi_r,
+                            theta_r, v_r, omega_r, gains, opt, mode)
 
 
 @njit(cache=True, inline="always")
@@ -171,11 +170,12 @@ def _finite_and_bounded(st, bound):
 
 
 @njit(cache=True, inline="always")
-def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t, seg_v, seg_w,
-                  n_seg, f1, f2, y, kk, y_stage):
-    """One control period of one run; returns True once the run has stopped."""
-    dt = opt.dt
-    t = k * dt
+def _instant(t, count_switch, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n_seg, f1, f2):
+    """Everything at one instant before the plant moves: the reference's velocity and its
+    stop inside ``rho_eps``, the supervisor, the law, the signals, ``t_end``.
+
+    Returns ``(u1, u2, det, mode, held, v_r, omega_r, distance)``.
+    """
     rho_eps = opt.rho_eps
     rho_r = math.sqrt(st.x_r * st.x_r + st.y_r * st.y_r)
     if not st.frozen and rho_r < rho_eps:
@@ -193,17 +193,24 @@ def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t,
         mode = Mode.BASELINE.value                 # the baseline bypasses the supervisor
     else:
         mode = next_mode(st.mode, distance, 0.0 if held else st.v, v_r, opt)
-        if k > 0 and mode != st.mode:
+        if count_switch and mode != st.mode:
             tally.switches += 1
     st.mode = mode
-    u1, u2, s1, s2, s_theta, det = _control(mode, st, rho_r, v_r, omega_r, gains, opt)
+    u1, u2, s1, s2, s_theta, det = _control(mode, st.x, st.y, st.theta, st.v, st.omega,
+                                            st.rho, st.phi, st.x_r, st.y_r, st.theta_r,
+                                            st.phi_r, rho_r, v_r, omega_r, gains, opt)
     _record(sig, st, rho_r, v_r, omega_r, distance, u1, u2, s1, s2, s_theta, det, mode, f1,
             f2)
-    if rec_every > 0 and k % rec_every == 0:
-        rec[k // rec_every] = sig
     st.t_end = t
     if mode == Mode.POSITION or mode == Mode.REVERSE:
         tally.min_det = min(tally.min_det, abs(det))
+    return u1, u2, det, mode, held, v_r, omega_r, distance
+
+
+@njit(cache=True, inline="always")
+def _input_fails(st, t, u1, u2, det, mode, opt):
+    """Stop the run if the input is non-finite or beyond the bound, or the exact
+    reading's determinant has (nearly) vanished."""
     if not (math.isfinite(u1) and math.isfinite(u2)) or abs(u1) > opt.diverge_bound \
             or abs(u2) > opt.diverge_bound:
         _stop(st, Status.DIVERGED, t)
@@ -211,6 +218,21 @@ def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t,
     if opt.derivative == Derivative.EXACT and (mode == Mode.POSITION or mode == Mode.REVERSE) \
             and abs(det) < opt.det_tol:
         _stop(st, Status.SINGULAR, t)
+        return True
+    return False
+
+
+@njit(cache=True, inline="always")
+def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t, seg_v, seg_w,
+                  n_seg, f1, f2, y, kk, y_stage):
+    """One control period of one run; returns True once the run has stopped."""
+    dt = opt.dt
+    t = k * dt
+    u1, u2, det, mode, held, v_r, omega_r, distance = _instant(
+        t, k > 0, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n_seg, f1, f2)
+    if rec_every > 0 and k % rec_every == 0:
+        rec[k // rec_every] = sig
+    if _input_fails(st, t, u1, u2, det, mode, opt):
         return True
     _tally(tally, t, dt, k == n_steps, mode, distance, sig.theta_e, st.v, st.omega, u1, u2,
            opt)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .enums import Controller, Derivative, Origin, Signum
+from .enums import Controller, Derivative, Origin, Signum, System
 from .layout import GAINS, STATE, TALLY, KernelOptions, LawGains
 from .params import Gains, Options, Switching
 
@@ -36,8 +36,8 @@ def law_gains(gains: Gains) -> LawGains:
     return LawGains(*(float(getattr(gains, name)) for name in LawGains._fields))
 
 
-def kernel_options(options: Options | None = None,
-                   switching: Switching | None = None) -> KernelOptions:
+def kernel_options(options: Options | None = None, switching: Switching | None = None,
+                   disturbed: bool = True) -> KernelOptions:
     """The options and supervisor thresholds as one :class:`~polarsmc.layout.KernelOptions`.
 
     Parameters
@@ -46,6 +46,8 @@ def kernel_options(options: Options | None = None,
         Default ``Options()``.
     switching : Switching, optional
         Default ``Switching()``.
+    disturbed : bool
+        Whether the disturbance is other than zero.
 
     Returns
     -------
@@ -68,7 +70,9 @@ def kernel_options(options: Options | None = None,
         g1=o.input_gain[0], g2=o.input_gain[1],
         enter_distance=sw.enter_distance, exit_distance=sw.exit_distance,
         enter_speed=sw.enter_speed, still_speed=sw.still_speed, brake=bool(sw.brake),
-        n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kg.kv)
+        n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kg.kv,
+        system=int(System.from_name(o.system)), rtol=o.rtol, atol=o.atol,
+        max_step=o.max_step, disturbed=disturbed)
 
 
 def gains_records(gains_list) -> np.ndarray:

@@ -361,6 +361,7 @@ CONTROLLERS = ("chwa", "kanayama")
 DERIVATIVES = ("kinematic", "exact")
 SIGNUMS = ("sat", "sign")
 ORIGIN_RULES = ("joint", "cartesian", "freeze")
+SYSTEMS = ("sampled", "continuous")
 
 MAX_SUBSTEPS = 1000
 
@@ -413,6 +414,20 @@ class Options:
         Multiplies ``u`` in the plant, ``z_dot = z_r_dot + diag(input_gain) u - f``: what a
         computed torque (19) built on a wrong ``H`` does (e.g. a mass error scales ``u1``).
         A pair of numbers, both > 0; (1, 1) is the paper's exact model.
+    system : {"sampled", "continuous"}
+        ``"sampled"``: the controller is sampled every ``dt`` and held (a digital
+        controller; its verdicts depend on ``dt``).  ``"continuous"``: the law is
+        evaluated at every instant, as in Theorem 1, and the closed loop is integrated by
+        an adaptive Dormand-Prince 5(4) method with ``rtol``, ``atol`` and ``max_step``;
+        ``dt`` is then only the hold period of the disturbance and the grid of the
+        records.  The continuous system needs ``signum="sat"``: with the signum its
+        right-hand side is discontinuous (a Filippov system), which an adaptive
+        Runge-Kutta method does not solve.
+    rtol, atol : float
+        Relative and absolute tolerances of the continuous system's steps.
+    max_step : float
+        Largest step of the continuous system (s); it also bounds how late a switch of
+        the supervisor can be seen.
 
     Examples
     --------
@@ -436,11 +451,16 @@ class Options:
     controller: str = "chwa"
     kanayama: Kanayama = Kanayama()
     input_gain: tuple = (1.0, 1.0)
+    system: str = "sampled"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    max_step: float = 0.01
 
     def __post_init__(self):
         _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
                                                    "diverge_bound", "settle_distance",
-                                                   "settle_heading")})
+                                                   "settle_heading", "rtol", "atol",
+                                                   "max_step")})
         object.__setattr__(self, "substeps", check_int("substeps", self.substeps, 1, MAX_SUBSTEPS))
         raw = self.input_gain
         if isinstance(raw, np.ndarray):
@@ -453,5 +473,10 @@ class Options:
         if not isinstance(self.kanayama, Kanayama):
             raise ParameterError(f"kanayama must be a Kanayama, got {show(self.kanayama)}")
         for name, allowed in (("derivative", DERIVATIVES), ("signum", SIGNUMS),
-                              ("origin", ORIGIN_RULES), ("controller", CONTROLLERS)):
+                              ("origin", ORIGIN_RULES), ("controller", CONTROLLERS),
+                              ("system", SYSTEMS)):
             check_choice(name, getattr(self, name), allowed)
+        if self.system == "continuous" and self.signum != "sat":
+            raise ParameterError("system='continuous' needs signum='sat': with the signum "
+                                 "the right-hand side is discontinuous; use the sampled "
+                                 "system for it")

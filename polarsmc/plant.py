@@ -15,12 +15,13 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 from .kinematics import cartesian_rates, polar_rates
 
 __all__ = ["Tableau", "RK4", "explicit_rk", "cartesian_rhs", "polar_rhs", "rk4_cartesian",
-           "rk4_polar"]
+           "rk4_polar", "EmbeddedTableau", "DOPRI5", "embedded_rk"]
 
 
 class Tableau(NamedTuple):
@@ -108,3 +109,77 @@ def polar_rhs(t, y, args, k, i):
 
 rk4_cartesian = explicit_rk(cartesian_rhs, RK4)
 rk4_polar = explicit_rk(polar_rhs, RK4)
+
+
+class EmbeddedTableau(NamedTuple):
+    """An explicit embedded pair: weights ``b`` of the propagated solution and ``e``, the
+    difference to the embedded one, whose norm estimates the local error."""
+
+    a: tuple          #: stage coefficients, square, strictly lower-triangular
+    c: tuple          #: stage times as fractions of the step
+    b: tuple          #: weights of the solution carried on (order p)
+    e: tuple          #: b minus the weights of the embedded solution (order p - 1)
+    order: int        #: p, for the step-size control
+
+
+#: Dormand and Prince's 5(4) pair (the method of MATLAB's ode45 and SciPy's RK45).
+DOPRI5 = EmbeddedTableau(
+    a=((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+       (1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+       (3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0, 0.0),
+       (44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0, 0.0),
+       (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0, 0.0),
+       (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0, 0.0),
+       (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0)),
+    c=(0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0),
+    b=(35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0),
+    e=(71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40),
+    order=5)
+
+
+def embedded_rk(fun, tableau: EmbeddedTableau):
+    """Compile one trial step of an embedded pair for the right-hand side ``fun``.
+
+    Parameters
+    ----------
+    fun : numba dispatcher
+        ``fun(t, y, args, k, i)`` as for :func:`explicit_rk`.
+    tableau : EmbeddedTableau
+        The pair.
+
+    Returns
+    -------
+    numba dispatcher
+        ``step(y, h, args, k, y_stage, y_new, atol, rtol) -> err``: writes the trial
+        solution into ``y_new`` (``y`` is left as it was) and returns the RMS norm of the
+        error estimate scaled by ``atol + rtol max(|y|, |y_new|)``; the step is acceptable
+        when ``err <= 1``.
+    """
+    a, c, b, e, _ = tableau
+    n_stages = len(c)
+
+    @njit(cache=True)
+    def step(y, h, args, k, y_stage, y_new, atol, rtol):
+        n = y.shape[0]
+        fun(c[0] * h, y, args, k, 0)
+        for i in range(1, n_stages):
+            row = a[i]
+            for m in range(n):
+                acc = 0.0
+                for j in range(i):
+                    acc += row[j] * k[j, m]
+                y_stage[m] = y[m] + h * acc
+            fun(c[i] * h, y_stage, args, k, i)
+        err = 0.0
+        for m in range(n):
+            acc = 0.0
+            est = 0.0
+            for i in range(n_stages):
+                acc += b[i] * k[i, m]
+                est += e[i] * k[i, m]
+            y_new[m] = y[m] + h * acc
+            scale = atol + rtol * max(abs(y[m]), abs(y_new[m]))
+            err += (h * est / scale) ** 2
+        return np.sqrt(err / n)
+
+    return step

@@ -19,6 +19,7 @@ from .case import Case
 from .disturbance import fill, streams
 from .enums import Status
 from .layout import SIGNAL, SIGNALS
+from .continuous import run_continuous_block
 from .loop import run_block
 from .packing import empty_tally, gains_records, initial_state, kernel_options, segments
 from .params import Disturbance, Gains, Options, ParameterError, Switching, check_positive
@@ -102,7 +103,8 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     state = initial_state(cases)
     seg_t, seg_v, seg_w, n_seg = segments(cases)
     gains_rec = gains_records(gains_list)
-    opt = kernel_options(options, switching)
+    opt = kernel_options(options, switching, disturbed=disturbance.kind != "none")
+    kernel = run_continuous_block if options.system == "continuous" else run_block
     tally = empty_tally(n)
     rec = _nan_signals((n, max(n_rec, 1)))
     final = _nan_signals((n,))
@@ -114,7 +116,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
         fill(dist, gens, m, disturbance)
-        call_recovering(run_block, k, k_stop, n_steps, rec_every, state, gains_rec, opt,
+        call_recovering(kernel, k, k_stop, n_steps, rec_every, state, gains_rec, opt,
                         seg_t, seg_v, seg_w, n_seg, dist, tally, rec, final)
         k = k_stop + 1
 

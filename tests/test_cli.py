@@ -129,3 +129,16 @@ def test_bad_parameter_is_one_line_exit_2(capsys):
     code, out, err = run_cli(["run", "--scenario", "1", "--k0", "0.5"], capsys)
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and "k0 must be > 1" in err
+
+
+def test_run_continuous_system_matches_api(capsys):
+    from polarsmc import Options, scenario, simulate
+
+    code, out, err = run_cli(["run", "--scenario", "3", "--json", "--duration", "3",
+                              "--system", "continuous", "--no-disturbance"], capsys)
+    assert code == 0, err
+    row = json.loads(out)
+    api = simulate(scenario(3), duration=3.0, record_interval=None,
+                   options=Options(system="continuous", atol=1e-9),
+                   disturbance=__import__("polarsmc").Disturbance(kind="none"))
+    assert row["position_error"] == api.summary_records()[0]["position_error"]

@@ -73,3 +73,31 @@ def test_rk4_tableau_is_consistent():
     assert b.sum() == pytest.approx(1.0)
     np.testing.assert_allclose(A.sum(axis=1), RK4.c)
     assert np.all(np.triu(A) == 0.0)
+
+
+def test_dopri5_is_a_consistent_fifth_order_pair():
+    from polarsmc.plant import DOPRI5
+
+    A, b, e, c = (np.array(x) for x in (DOPRI5.a, DOPRI5.b, DOPRI5.e, DOPRI5.c))
+    np.testing.assert_allclose(A.sum(axis=1), c, atol=1e-15)
+    assert b.sum() == pytest.approx(1.0) and e.sum() == pytest.approx(0.0, abs=1e-15)
+    # order conditions up to 5 for the propagated weights (a few of them)
+    for q in range(1, 6):
+        assert b @ c ** (q - 1) == pytest.approx(1 / q, rel=1e-13)
+    assert b @ (A @ c) == pytest.approx(1 / 6, rel=1e-13)
+
+
+def test_dopri5_step_order_and_error_estimate():
+    """On y' = y the step error is O(h^6) and the estimate O(h^5): it sees the error."""
+    from polarsmc.plant import DOPRI5, embedded_rk
+
+    step = embedded_rk(_exp_rhs, DOPRI5)
+    errs, ests = [], []
+    for h in (0.4, 0.2, 0.1):
+        y, y_new = np.array([1.0]), np.empty(1)
+        est = step(y, h, np.array([1.0]), np.empty((7, 1)), np.empty(1), y_new, 1.0, 0.0)
+        errs.append(abs(y_new[0] - np.exp(h)))
+        ests.append(est)
+    assert np.all(np.abs(np.log2(np.array(errs[:-1]) / errs[1:]) - 6) < 0.4), errs
+    assert np.all(np.abs(np.log2(np.array(ests[:-1]) / ests[1:]) - 5) < 0.4), ests
+    assert ests[-1] > errs[-1]

@@ -1,0 +1,96 @@
+"""The continuous-time closed loop: the limit of the sampled one as its period goes to 0."""
+
+import numpy as np
+import pytest
+
+from polarsmc import Case, Disturbance, Options, ParameterError, scenario, scenarios, simulate
+from polarsmc.experiments import CONVERGED, random_postures
+
+NO_DIST = Disturbance(kind="none")
+CONT = Options(system="continuous")
+
+
+def test_continuous_needs_saturation():
+    with pytest.raises(ParameterError, match="signum='sat'"):
+        Options(system="continuous", signum="sign")
+    with pytest.raises(ParameterError, match="system must be one of"):
+        Options(system="hybrid")
+
+
+def test_six_scenarios_agree_with_the_finely_sampled_system():
+    c = simulate(scenarios(), options=CONT, disturbance=NO_DIST, record_interval=None)
+    s = simulate(scenarios(), options=Options(dt=1e-4), disturbance=NO_DIST,
+                 record_interval=None)
+    for a, b in zip(c.summary_records(), s.summary_records()):
+        assert a["status"] == b["status"] == "ok"
+        # Scenario 2 ends where the supervisor switched to the heading mode, an event the
+        # two systems see at different instants (0.1 ms apart, or a step of the solver)
+        assert abs(a["position_error"] - b["position_error"]) < 1e-3, (a, b)
+        assert abs(a["heading_error"] - b["heading_error"]) < 1e-4, (a, b)
+        assert abs(a["settling_time"] - b["settling_time"]) < 0.02, (a, b)
+
+
+@pytest.fixture(scope="module")
+def random_cases():
+    ref = scenario(1).reference
+    return [Case(ref, p, label=f"p{i}") for i, p in enumerate(random_postures(150, seed=5))]
+
+
+def _verdicts(cases, options):
+    r = simulate(cases, options=options, disturbance=NO_DIST, record_interval=None,
+                 duration=10.0)
+    return CONVERGED.met(r.summary()).to_numpy()
+
+
+def test_random_postures_continuous_is_the_limit_of_sampled(random_cases):
+    """Verdicts of the continuous system match the sampled one at 0.1 ms and no longer
+    move when the tolerance is refined, while the 1 ms controller's differ: the sampled
+    system converges from postures where the continuous law diverges."""
+    cont = _verdicts(random_cases, CONT)
+    finer = _verdicts(random_cases, Options(system="continuous", rtol=1e-8, atol=1e-11))
+    fine = _verdicts(random_cases, Options(dt=1e-4))
+    coarse = _verdicts(random_cases, Options(dt=1e-3))
+    assert np.mean(cont == finer) >= 0.98
+    assert np.mean(cont == fine) >= 0.97
+    assert np.mean(coarse == cont) < np.mean(fine == cont)
+    assert coarse.sum() > cont.sum()             # the digital controller looks better
+
+
+def test_the_disturbance_does_not_depend_on_the_step():
+    d = Disturbance(kind="clipped")
+    a = simulate(scenario(3, duration=2.0), options=CONT, disturbance=d, seed=4,
+                 record_interval=1e-3)
+    b = simulate(scenario(3, duration=2.0), options=Options(system="continuous", rtol=1e-9),
+                 disturbance=d, seed=4, record_interval=1e-3)
+    s = simulate(scenario(3, duration=2.0), disturbance=d, seed=4, record_interval=1e-3)
+    for name in ("f1", "f2"):
+        np.testing.assert_array_equal(a[name], b[name])
+        np.testing.assert_array_equal(a[name][0][:-1], s[name][0][:-1])
+    assert a.status == b.status == ["ok"]
+    assert abs(a.final_value("distance")[0] - b.final_value("distance")[0]) < 1e-3
+
+
+def test_tolerance_refinement_converges():
+    finals = []
+    for rtol in (1e-4, 1e-6, 1e-8, 1e-10):
+        r = simulate(scenario(3, duration=3.0), disturbance=NO_DIST, record_interval=None,
+                     options=Options(system="continuous", rtol=rtol, atol=rtol * 1e-3))
+        finals.append(r.final[0, :5])
+    gaps = [np.abs(finals[i] - finals[-1]).max() for i in range(3)]
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[2] < 1e-5
+
+
+def test_continuous_batch_equals_one_by_one():
+    cases = scenarios([1, 4, 6])
+    batch = simulate(cases, options=CONT, seed=2, duration=3.0, record_interval=0.1)
+    for i, c in enumerate(cases):
+        one = simulate(c, options=CONT, seed=[batch.seeds[i]], duration=3.0,
+                       record_interval=0.1)
+        assert np.array_equal(one.signals[0], batch.signals[i], equal_nan=True)
+
+
+def test_exact_reading_stops_in_continuous_time_too():
+    r = simulate(scenarios([2, 4]), options=Options(system="continuous", derivative="exact"),
+                 disturbance=NO_DIST, record_interval=None)
+    assert [s != "ok" for s in r.status] == [True, True]
