@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-EXTRAS := test,book,dev
+EXTRAS := test,book,dev,sweep
 
 .PHONY: venv book test bench bench-compare lock lab clean
 
@@ -26,6 +26,7 @@ test: book
 
 bench: venv
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/continuous.py
 	$(BIN)/python benchmarks/book.py
 
 # the simulator's speed beside another commit's: make bench-compare REV=HEAD~1
@@ -33,7 +34,7 @@ bench-compare: venv
 	$(BIN)/python benchmarks/side_by_side.py $(REV)
 
 lock: venv
-	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev \
+	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep \
 	    --generate-hashes --python-version 3.11 \
 	    --python-platform x86_64-manylinux_2_28 --no-header -o environment.lock
 

@@ -11,5 +11,6 @@ chapters:
   - file: book/06_scenarios
   - file: book/07_reproducibility
   - file: book/08_beyond
+  - file: book/10_region
   - file: book/09_environment
   - file: book/references

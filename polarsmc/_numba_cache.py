@@ -11,7 +11,6 @@ a read-only install still runs, it only compiles again in each new process.
 
 from __future__ import annotations
 
-import atexit
 import hashlib
 import os
 import shutil
@@ -75,21 +74,13 @@ def configure() -> Path:
         for old in root.glob("numba-*"):
             if old != target:
                 shutil.rmtree(old, ignore_errors=True)
-    if persistent:
+    if persistent and target.is_dir():
         verify(target)
-        atexit.register(record, target)
     return target
-
-
-MANIFEST = "polarsmc-manifest.json"
 
 
 def _entries(target: Path):
     return sorted(p for p in target.rglob("*") if p.suffix in (".nbi", ".nbc"))
-
-
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def _group(path: Path) -> list[Path]:
@@ -98,25 +89,53 @@ def _group(path: Path) -> list[Path]:
     return [p for p in path.parent.iterdir() if p.name.split(".py")[0] == stem]
 
 
-def verify(target: Path) -> int:
-    """Delete the cached functions whose files differ from the manifest written when they
-    were last known good (a truncated index or a garbled object file would otherwise make
-    numba fail, or LLVM abort the process).  Returns how many files were discarded."""
-    import json
+def _elf_ok(blob: bytes) -> bool:
+    """The ELF header of an object file is consistent with its length (a garbled or cut
+    object makes LLVM abort the whole process, so it must be caught before)."""
+    import struct
 
-    manifest = target / MANIFEST
+    if len(blob) < 64 or blob[:4] != b"\x7fELF" or blob[4] != 2 or blob[5] != 1:
+        return False
+    e_shoff, = struct.unpack_from("<Q", blob, 0x28)
+    e_shentsize, e_shnum, e_shstrndx = struct.unpack_from("<HHH", blob, 0x3A)
+    return (e_shentsize == 64 and 0 < e_shnum and e_shstrndx < e_shnum
+            and e_shoff + e_shnum * e_shentsize <= len(blob))
+
+
+def _blobs(obj):
+    if isinstance(obj, bytes):
+        yield obj
+    elif isinstance(obj, (tuple, list)):
+        for x in obj:
+            yield from _blobs(x)
+
+
+def intact(path: Path) -> bool:
+    """Whether numba can read a cache file: an index unpickles, an object file unpickles
+    and its ELF object is whole.  numba writes both by rename, so a file that fails this
+    was damaged afterwards."""
+    import pickle
+
     try:
-        known = json.loads(manifest.read_text())
-    except (OSError, ValueError):
-        return 0
+        with open(path, "rb") as f:
+            if path.suffix == ".nbi":
+                pickle.load(f)
+                pickle.loads(f.read())
+                return True
+            data = pickle.loads(f.read())
+    except Exception:  # noqa: BLE001 - whatever a damaged pickle raises
+        return False
+    elves = [b for b in _blobs(data) if b[:4] == b"\x7fELF"]
+    return bool(elves) and all(_elf_ok(b) for b in elves)
+
+
+def verify(target: Path) -> int:
+    """Delete the cached functions any of whose files is damaged (a truncated index, a
+    garbled object file), so that numba compiles them again instead of failing, or LLVM
+    aborting.  Returns how many files were discarded."""
     bad = set()
-    for rel, digest in known.items():
-        path = target / rel
-        try:
-            ok = _digest(path) == digest
-        except OSError:
-            continue                      # gone: numba compiles it again
-        if not ok:
+    for path in _entries(target):
+        if path not in bad and not intact(path):
             bad.update(_group(path))
     for path in bad:
         try:
@@ -124,24 +143,9 @@ def verify(target: Path) -> int:
         except OSError:
             pass
     if bad:
-        warnings.warn(f"polarsmc: discarded {len(bad)} corrupted compiled-code cache file(s) "
+        warnings.warn(f"polarsmc: discarded {len(bad)} damaged compiled-code cache file(s) "
                       f"in {target}; they are compiled again", RuntimeWarning, stacklevel=3)
     return len(bad)
-
-
-def record(target: Path) -> None:
-    """Write the manifest of the cache as it is now (written whole or not at all)."""
-    import json
-
-    if not target.is_dir():
-        return
-    try:
-        data = {str(p.relative_to(target)): _digest(p) for p in _entries(target)}
-        tmp = target / (MANIFEST + f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(data, indent=0, sort_keys=True))
-        os.replace(tmp, target / MANIFEST)
-    except OSError:
-        pass
 
 
 def purge(target: Path) -> None:

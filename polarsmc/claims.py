@@ -159,8 +159,10 @@ def _large_errors():
     study = initial_posture_study(scenario(1).reference, random_postures(200, seed=2004),
                                   disturbance=Disturbance(kind="clipped"), seed=7, label="mc")
     share = study["converged"]
-    return Claim("large initial errors and bounded disturbances are tolerated", "08_beyond",
-                 f"holds in {share:.0%} of 200 random initial postures, not all",
+    return Claim("large initial errors and bounded disturbances are tolerated", "10_region",
+                 f"holds in {share:.0%} of 200 random initial postures for the 1 kHz "
+                 "sampled controller, not all; the continuous-time law converges from "
+                 "fewer (region maps)",
                  0.9 <= share < 1.0, {"converged share": share, "runs": 200})
 
 

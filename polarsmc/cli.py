@@ -1,4 +1,5 @@
-"""Command line: ``polarsmc run`` and ``polarsmc reproduce`` (also ``python -m polarsmc``).
+"""Command line: ``polarsmc run``, ``polarsmc sweep`` and ``polarsmc reproduce`` (also
+``python -m polarsmc``).
 
 A thin layer: it parses and explains, the package validates.  Bad input exits with status 2
 and one line on stderr.
@@ -73,6 +74,12 @@ def _seed(text: str):
     return int(text)
 
 
+def _count(text: str):
+    if not re.fullmatch(r"\d+", text, re.ASCII) or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text[:40]!r}")
+    return int(text)
+
+
 def _join_negative_triples(argv):
     """``--reference -5,0,1`` would read -5,0,1 as a flag: join it to its option."""
     out = list(argv)
@@ -108,6 +115,25 @@ def _parser() -> _Parser:
     run.add_argument("--json", action="store_true", help="print one JSON object per run")
     run.add_argument("--no-limits", action="store_true",
                      help="lift the bounds on steps and memory checked before running")
+    sw = sub.add_parser("sweep", help="a region-of-attraction map: one summary row per run")
+    sw.add_argument("--map", required=True, choices=("line", "far-line", "circle", "point"),
+                    help="which reference (see polarsmc.regions.MAPS)")
+    sw.add_argument("--grid", type=_count, default=50, help="grid points per side (50)")
+    sw.add_argument("--headings", type=_count, default=4, help="initial headings (4)")
+    sw.add_argument("--system", choices=("sampled", "continuous"), default="continuous")
+    sw.add_argument("--derivative", choices=("kinematic", "exact"), default="kinematic")
+    sw.add_argument("--dt", type=_number, default=1e-3, help="control period (s)")
+    sw.add_argument("--rtol", type=_number, default=1e-6, help="continuous system (1e-6)")
+    sw.add_argument("--early-exit", type=_number, default=None,
+                    help="stop a run once settled this long (s); off by default")
+    sw.add_argument("--out", type=Path, required=True,
+                    help="the table: .parquet (pyarrow) or .csv")
+    sw.add_argument("--workers", type=_count, default=1,
+                    help="processes on this machine (default: this process)")
+    sw.add_argument("--scheduler", default=None,
+                    help="address of a running dask scheduler, e.g. tcp://10.0.0.5:8786")
+    sw.add_argument("--chunk", type=_count, default=1000, help="runs per task (1000)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     rep = sub.add_parser("reproduce", help="the six scenarios as CSV, a summary and figures")
     rep.add_argument("--out", type=Path, required=True, help="output directory")
     rep.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
@@ -246,6 +272,74 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _executor(args):
+    """A context manager giving the executor the sweep runs on (None: in-process)."""
+    import contextlib
+
+    if args.scheduler is not None:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UsageError("--scheduler needs dask.distributed (pip install "
+                             "'polarsmc[sweep]')") from None
+
+        @contextlib.contextmanager
+        def dask():
+            try:
+                client = Client(args.scheduler, timeout=10)
+            except (OSError, TimeoutError) as exc:
+                raise UsageError(f"cannot reach the dask scheduler {args.scheduler}: "
+                                 f"{exc}") from None
+            with client:
+                yield client.get_executor()
+        return dask()
+    if args.workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        return ProcessPoolExecutor(args.workers,
+                                   mp_context=multiprocessing.get_context("spawn"))
+    return contextlib.nullcontext(None)
+
+
+def _sweep(args) -> int:
+    from .files import atomic_file
+    from .params import Options
+    from .regions import map_verdict, region_map
+
+    suffix = args.out.suffix.lower()
+    if suffix not in (".parquet", ".csv"):
+        raise UsageError(f"--out must end in .parquet or .csv, got {args.out.name!r}")
+    _writable_dir(args.out)
+    options = Options(system=args.system, derivative=args.derivative, dt=args.dt,
+                      rtol=args.rtol, atol=args.rtol * 1e-3, early_exit=args.early_exit)
+    total = args.grid ** 2 * args.headings
+    bar = None
+    if not args.no_progress and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, unit="run", desc=f"map {args.map}")
+    try:
+        with _executor(args) as executor:
+            table = region_map(args.map, n=args.grid, headings=args.headings,
+                               options=options, executor=executor, chunk=args.chunk,
+                               progress=None if bar is None else bar.update)
+    finally:
+        if bar is not None:
+            bar.close()
+    with atomic_file(args.out) as tmp:
+        if suffix == ".parquet":
+            table.to_parquet(tmp, index=False)
+        else:
+            table.to_csv(tmp, index=False)
+    verdict = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+               for k, v in map_verdict(table).items()}
+    print(json.dumps(dict(map=args.map, system=args.system, derivative=args.derivative,
+                          **verdict)))
+    sys.stdout.flush()
+    return 0
+
+
 def _describe(obj) -> dict:
     from dataclasses import asdict
 
@@ -288,7 +382,8 @@ def main(argv=None) -> int:
         previous = None
     try:
         args = _parser().parse_args(_join_negative_triples(argv))
-        return _run(args) if args.command == "run" else _reproduce(args)
+        command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
+        return command(args)
     except (UsageError, ParameterError) as exc:
         return _error(f"error: {exc}", 2)
     except BrokenPipeError:

@@ -23,8 +23,8 @@ from numba import njit, prange
 
 from .enums import Status
 from .kinematics import cartesian_rates, wrap_angle
-from .loop import _control, _finite_and_bounded, _input_fails, _instant, _law_gains, _stop, \
-    _tally
+from .loop import _control, _finite_and_bounded, _input_fails, _instant, _law_gains, \
+    _settled_long_enough, _stop, _tally
 from .plant import DOPRI5, embedded_rk
 from .reference import reference_step
 
@@ -32,6 +32,16 @@ __all__ = ["closed_loop_rhs", "run_continuous_block"]
 
 #: Smallest step the controller accepts before the run ends with status "stalled" (s).
 H_MIN = 1e-10
+#: Steps a run may try, beyond ten per disturbance period, before it is "stalled": a
+#: step that collapses (the input growing without bound, as near D = 0) would otherwise
+#: crawl for hours.
+STEP_BUDGET = 100_000
+#: A run whose accepted steps stay below H_CRAWL for CRAWL_STEPS steps in a row is
+#: "stalled" too: the step has collapsed onto a discontinuity of the right-hand side
+#: (the exact reading switches with sgn(s_theta), a Filippov sliding motion) and would
+#: spend its whole budget there.
+H_CRAWL = 1e-5
+CRAWL_STEPS = 2_000
 
 
 @njit(cache=True, inline="always")
@@ -103,6 +113,8 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
     y_stage = np.empty(5)
     kk = np.empty((7, 5))
     tiny = 1e-9 * dt
+    budget = STEP_BUDGET + 10 * n_steps
+    crawl = 0
     while not st.done:
         t = st.t
         last = t >= horizon - tiny
@@ -120,7 +132,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
                 rec[i, j] = final[i]
         if _input_fails(st, t, u1, u2, det, mode, opt):
             return
-        if last:
+        if last or _settled_long_enough(tally[i], t, opt):
             _tally(tally[i], t, dt, True, mode, distance, final[i].theta_e, st.v, st.omega,
                    u1, u2, opt)
             st.done = True
@@ -131,7 +143,11 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
         args = (law_gains, opt, mode, held, (st.x_r, st.y_r, st.theta_r, v_r, omega_r),
                 st.phi, st.phi_r, f1, f2)
         err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
-        while not err <= 1.0:
+        tally[i].steps += 1
+        while not err <= 1.0 or tally[i].steps > budget:
+            if tally[i].steps > budget:
+                _stop(st, Status.STALLED, t)
+                return
             if h <= H_MIN or not math.isfinite(err) and h <= 1e-6:
                 status = Status.STALLED if math.isfinite(err) else Status.DIVERGED
                 _stop(st, status, t)
@@ -139,6 +155,11 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
             shrink = 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** -0.2)
             h = max(h * shrink, H_MIN)
             err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
+            tally[i].steps += 1
+        crawl = crawl + 1 if h < H_CRAWL else 0
+        if crawl > CRAWL_STEPS:
+            _stop(st, Status.STALLED, t)
+            return
         _tally(tally[i], t, h, False, mode, distance, final[i].theta_e, st.v, st.omega, u1,
                u2, opt)
         t_new = limit if t + h >= limit - tiny else t + h

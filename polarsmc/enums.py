@@ -60,7 +60,7 @@ class Status(_Named):
     OK = 0          #: reached the horizon with finite, bounded state and input
     DIVERGED = 1    #: state or input non-finite or beyond ``Options.diverge_bound``
     SINGULAR = 2    #: the exact reading's determinant fell below ``Options.det_tol``
-    STALLED = 3     #: the continuous system's adaptive step fell below its floor
+    STALLED = 3     #: the continuous system's step collapsed (floor or budget)
 
 
 class Signum(_Named):

@@ -29,7 +29,7 @@ from .surfaces import switch
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
            "initial_posture_study", "sweep", "verdict", "determinant_along", "remark3_margin",
-           "follows_negative_speed"]
+           "follows_negative_speed", "parallel_summary"]
 
 
 @dataclass(frozen=True)
@@ -267,3 +267,68 @@ def follows_negative_speed(result, run: int, *, t_after: float = SCENARIO4_SPEED
     negative = bool(np.all(v[late] < 0))
     gap = float(abs(v[-1] - result["v_r"][run][-1]))
     return {"negative_after": negative, "final_gap": gap, "holds": negative and gap < tolerance}
+
+
+def _summary_chunk(cases, seeds, kwargs):
+    """One task of :func:`parallel_summary` (a module-level function, so it pickles)."""
+    res = simulate(cases, seed=list(seeds), record_interval=None, **kwargs)
+    return res.summary_records()
+
+
+def parallel_summary(cases, *, executor=None, chunk: int = 2000, seed=0, progress=None,
+                     **kwargs):
+    """Summaries of many runs, computed in chunks by any ``concurrent.futures.Executor``.
+
+    Each run draws from the ``i``-th child of ``SeedSequence(seed)`` whatever chunk or
+    worker runs it, so the table is bit-identical to one :func:`simulate` call over all
+    the cases, in-process or on a process pool or a dask cluster.  Only summaries come
+    back (no time series): memory stays small.
+
+    Parameters
+    ----------
+    cases : list of Case
+        The runs.
+    executor : concurrent.futures.Executor, optional
+        ``ProcessPoolExecutor`` (with ``mp_context=multiprocessing.get_context("spawn")``:
+        numba's worker threads make a forked child unsafe),
+        ``distributed.Client.get_executor()``...; default: run the chunks here, one after
+        the other (each one uses numba's threads).
+    chunk : int
+        Runs per task.
+    seed : int or SeedSequence
+        Root of the runs' seeds.
+    progress : callable, optional
+        Called with the number of runs finished after each chunk (e.g. a tqdm bar's
+        ``update``).
+    **kwargs
+        Passed to :func:`~polarsmc.simulate.simulate` (``options``, ``gains``,
+        ``disturbance``, ``switching``, ``duration``).
+
+    Returns
+    -------
+    DataFrame
+        One row per case, in the order of ``cases``; ``run`` is the case's index.
+    """
+    import pandas as pd
+
+    from .checks import as_cases, as_seed_sequences
+
+    cases = as_cases(cases)
+    seeds = as_seed_sequences(seed, len(cases))
+    bounds = [(a, min(a + chunk, len(cases))) for a in range(0, len(cases), chunk)]
+    tasks = [(cases[a:b], seeds[a:b], kwargs) for a, b in bounds]
+    rows = []
+    if executor is None:
+        for task in tasks:
+            rows.extend(_summary_chunk(*task))
+            if progress is not None:
+                progress(len(task[0]))
+    else:
+        futures = [executor.submit(_summary_chunk, *task) for task in tasks]
+        for future, task in zip(futures, tasks):
+            rows.extend(future.result())
+            if progress is not None:
+                progress(len(task[0]))
+    frame = pd.DataFrame(rows)
+    frame["run"] = np.arange(len(frame))
+    return frame

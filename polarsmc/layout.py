@@ -67,6 +67,7 @@ class KernelOptions(NamedTuple):
     atol: float
     max_step: float
     disturbed: bool         #: the disturbance is not zero (its hold instants bound steps)
+    hold: float             #: stop once settled this long (s); 0 runs to the horizon
 
 
 #: Per-run state carried between blocks of control steps.
@@ -90,8 +91,9 @@ TALLY = np.dtype([
     ("tv_v", "f8"), ("tv_omega", "f8"), ("prev_v", "f8"), ("prev_omega", "f8"),
     ("switches", "i8"),
     ("unsettled_distance", "f8"), ("unsettled_heading", "f8"),
-    ("peak_u1", "f8"), ("peak_u2", "f8"),
+    ("peak_u1", "f8"), ("peak_u2", "f8"), ("peak_v", "f8"), ("peak_omega", "f8"),
     ("time_heading", "f8"), ("min_det", "f8"),
+    ("steps", "i8"),          # continuous system: steps tried, accepted or not
 ], align=True)
 
 #: Names of the recorded signals, in column order.

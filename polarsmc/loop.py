@@ -97,6 +97,8 @@ def _tally(tally, t, dt, last, mode, distance, theta_e, v, omega, u1, u2, opt):
     tally.peak_heading = max(tally.peak_heading, abs(theta_e))
     tally.peak_u1 = max(tally.peak_u1, abs(u1))
     tally.peak_u2 = max(tally.peak_u2, abs(u2))
+    tally.peak_v = max(tally.peak_v, abs(v))
+    tally.peak_omega = max(tally.peak_omega, abs(omega))
     if t > 0.0:
         tally.tv_v += abs(v - tally.prev_v)
         tally.tv_omega += abs(omega - tally.prev_omega)
@@ -223,6 +225,13 @@ def _input_fails(st, t, u1, u2, det, mode, opt):
 
 
 @njit(cache=True, inline="always")
+def _settled_long_enough(tally, t, opt):
+    """``Options.early_exit``: the errors have stayed within tolerance for ``hold`` s."""
+    since = max(tally.unsettled_distance, tally.unsettled_heading)
+    return opt.hold > 0.0 and t > 0.0 and t - since >= opt.hold
+
+
+@njit(cache=True, inline="always")
 def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t, seg_v, seg_w,
                   n_seg, f1, f2, y, kk, y_stage):
     """One control period of one run; returns True once the run has stopped."""
@@ -233,6 +242,10 @@ def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t,
     if rec_every > 0 and k % rec_every == 0:
         rec[k // rec_every] = sig
     if _input_fails(st, t, u1, u2, det, mode, opt):
+        return True
+    if _settled_long_enough(tally, t, opt):
+        _tally(tally, t, dt, True, mode, distance, sig.theta_e, st.v, st.omega, u1, u2, opt)
+        st.done = True
         return True
     _tally(tally, t, dt, k == n_steps, mode, distance, sig.theta_e, st.v, st.omega, u1, u2,
            opt)

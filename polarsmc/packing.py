@@ -72,7 +72,8 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         enter_speed=sw.enter_speed, still_speed=sw.still_speed, brake=bool(sw.brake),
         n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kg.kv,
         system=int(System.from_name(o.system)), rtol=o.rtol, atol=o.atol,
-        max_step=o.max_step, disturbed=disturbed)
+        max_step=o.max_step, disturbed=disturbed,
+        hold=0.0 if o.early_exit is None else o.early_exit)
 
 
 def gains_records(gains_list) -> np.ndarray:

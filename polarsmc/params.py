@@ -428,6 +428,10 @@ class Options:
     max_step : float
         Largest step of the continuous system (s); it also bounds how late a switch of
         the supervisor can be seen.
+    early_exit : float or None
+        If set, a run stops (status ``"ok"``) once its errors have stayed within
+        ``settle_distance`` and ``settle_heading`` for this long (s): for sweeps that only
+        need the verdict.  ``None`` (default) runs every case to the horizon.
 
     Examples
     --------
@@ -455,8 +459,12 @@ class Options:
     rtol: float = 1e-6
     atol: float = 1e-9
     max_step: float = 0.01
+    early_exit: float | None = None
 
     def __post_init__(self):
+        if self.early_exit is not None:
+            object.__setattr__(self, "early_exit", check_positive("early_exit",
+                                                                  self.early_exit))
         _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
                                                    "diverge_bound", "settle_distance",
                                                    "settle_heading", "rtol", "atol",

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["xy_plot", "errors_plot", "velocities_plot", "scenario_figure", "use_book_style",
+           "region_map_plot", "FAILURE_STYLE",
            "REF_STYLE", "ROBOT_STYLE"]
 
 #: The paper's convention: reference dashed, robot solid.
@@ -172,3 +173,55 @@ def scenario_figure(result, run: int = 0, torques=None):
         axes[5].set_visible(False)
     fig.suptitle(result.labels[run] or f"run {run}")
     return fig
+
+
+#: How each failure kind is drawn on a region map.
+FAILURE_STYLE = {"diverged": dict(marker="x", color="C3"),
+                 "singular": dict(marker="+", color="C4"),
+                 "stalled": dict(marker="^", color="C1"),
+                 "not settled": dict(marker="s", color="0.4")}
+
+
+def region_map_plot(table, theta0: float, ax=None, vmax: float = 10.0):
+    """One heading's slice of a region-of-attraction map.
+
+    Parameters
+    ----------
+    table : DataFrame
+        From :func:`polarsmc.regions.region_map`.
+    theta0 : float
+        The initial heading to draw (one of the table's ``theta0``).
+    ax : matplotlib Axes, optional
+        Where to draw.
+    vmax : float
+        Top of the settling-time colour scale (s).
+
+    Returns
+    -------
+    matplotlib Axes
+        Converged starts coloured by settling time, each failure marked by its kind,
+        starts where ``D < 0`` at t = 0 ringed in black, the reference's start a star.
+    """
+    import numpy as np
+
+    ax = _ax(ax)
+    t = table[np.isclose(table["theta0"], theta0)]
+    ok = t["kind"] == "converged"
+    sc = ax.scatter(t.loc[ok, "x0"], t.loc[ok, "y0"], c=t.loc[ok, "settling_time"],
+                    cmap="viridis", vmin=0.0, vmax=vmax, s=14, marker="s", linewidths=0)
+    for kind, style in FAILURE_STYLE.items():
+        k = t["kind"] == kind
+        if k.any():
+            ax.scatter(t.loc[k, "x0"], t.loc[k, "y0"], s=22, label=f"{kind} ({k.sum()})",
+                       **style)
+    neg = t["D0"] < 0
+    ax.scatter(t.loc[neg, "x0"], t.loc[neg, "y0"], s=30, facecolors="none",
+               edgecolors="k", linewidths=0.4, label="D < 0 at t = 0")
+    ax.plot(0.0, 0.0, "k+", ms=10)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.set_title(rf"$\theta_c(0) = {theta0:.2f}$ rad")
+    ax.legend(loc="upper left", fontsize="x-small", framealpha=0.8)
+    ax.figure.colorbar(sc, ax=ax, label="settling time (s)", shrink=0.8)
+    return ax

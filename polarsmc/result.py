@@ -76,7 +76,8 @@ class SimResult:
 
     @property
     def success(self) -> np.ndarray:
-        """Per run: True if it reached the horizon with status ``"ok"``.
+        """Per run: True if it ended with status ``"ok"`` (at the horizon, or settled with
+        ``Options.early_exit``).
 
         This says how the run ended, not whether it converged:
         :func:`polarsmc.metrics.converged` applies a tolerance to the final errors.
@@ -88,14 +89,20 @@ class SimResult:
         """Per run, one sentence on how it ended (as SciPy's ``OdeResult.message``)."""
         out = []
         for s, t in zip(self.status, self.t_end):
-            if s == Status.OK.label:
+            if s == Status.OK.label and t < self.duration - 1e-9:
+                out.append(f"stopped at t = {t:g} s, settled for early_exit = "
+                           f"{self.options.early_exit:g} s")
+            elif s == Status.OK.label:
                 out.append(f"reached the horizon t = {t:g} s")
             elif s == Status.DIVERGED.label:
                 out.append(f"diverged at t = {t:g} s: the state or the input became "
                            f"non-finite or exceeded {self.options.diverge_bound:g}")
-            else:
+            elif s == Status.SINGULAR.label:
                 out.append(f"stopped at t = {t:g} s: the determinant D of the exact reading "
                            f"fell below det_tol = {self.options.det_tol:g}")
+            else:
+                out.append(f"stalled at t = {t:g} s: the continuous system's step "
+                           "collapsed (below 1e-10 s, or past its budget of steps)")
         return out
 
     def __getitem__(self, name: str) -> np.ndarray:

@@ -22,6 +22,11 @@ def _python(code, env, cwd):
                           cwd=cwd, capture_output=True, text=True, timeout=600)
 
 
+def test_intact_cache_files_pass_the_check():
+    files = list(polarsmc.CACHE_DIR.rglob("*.nb?"))
+    assert files and all(_numba_cache.intact(p) for p in files)
+
+
 def test_cache_directory_is_named_after_the_sources():
     assert polarsmc.CACHE_DIR.name == f"numba-{_numba_cache.source_hash()}"
     import numba
@@ -64,20 +69,20 @@ def _loop_files(target):
     return idx, sorted(idx.parent.glob(idx.name.split(".py")[0] + ".py*.nbc"))
 
 
-@pytest.mark.parametrize("damage", ["truncated index", "garbled object",
-                                    "truncated index, no manifest"])
+@pytest.mark.parametrize("damage", ["truncated index", "garbled object", "cut object"])
 def test_a_corrupted_cache_is_discarded_and_recompiled(damage, warm_cache, tmp_path):
     target = tmp_path / warm_cache.name
     shutil.copytree(warm_cache, target)
     index, objects = _loop_files(target)
-    if "truncated" in damage:
+    if damage == "truncated index":
         index.write_bytes(index.read_bytes()[:20])
-    else:
+    elif damage == "garbled object":
         data = bytearray(objects[0].read_bytes())
         data[100:200] = b"x" * 100
         objects[0].write_bytes(bytes(data))
-    if "no manifest" in damage:
-        (target / _numba_cache.MANIFEST).unlink()
+    else:
+        data = objects[0].read_bytes()
+        objects[0].write_bytes(data[: len(data) // 2])
     r = _python(RUN, {"NUMBA_CACHE_DIR": str(tmp_path)}, ROOT)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "['ok']"

@@ -9,7 +9,7 @@ from numpydoc.docscrape import NumpyDocString
 
 import polarsmc
 from polarsmc import (baselines, controllers, dynamics, experiments, kinematics, metrics,
-                      packing, plant, plotting, reference, surfaces)
+                      packing, plant, plotting, reference, regions, surfaces)
 
 
 def _py(obj):
@@ -34,10 +34,13 @@ PUBLIC_FUNCTIONS = [
     plotting.scenario_figure,
     dynamics.computed_torque, dynamics.torque_plant, dynamics.wheel_torques,
     experiments.random_postures, experiments.initial_posture_study,
+    experiments.parallel_summary, experiments.sweep, experiments.determinant_along,
+    regions.map_cases, regions.region_map, regions.map_verdict,
+    plotting.region_map_plot, plant.embedded_rk,
 ]
 PUBLIC_CLASSES = [polarsmc.Gains, polarsmc.Options, polarsmc.Switching,
                   polarsmc.Disturbance, polarsmc.Case, polarsmc.Posture, polarsmc.Reference,
-                  dynamics.Robot]
+                  polarsmc.Limits, regions.MapSpec, experiments.Tolerance, dynamics.Robot]
 
 
 def _documented(section) -> set:

@@ -284,3 +284,11 @@ def test_signal_columns_come_from_one_list_of_names():
     np.testing.assert_array_equal(f["theta"].to_numpy(), r["theta"][0])
     np.testing.assert_array_equal(r.final_value("x"), r.final[:, SIGNALS.index("x")])
     assert r["rho"][0][-1] == pytest.approx(np.hypot(r["x"][0][-1], r["y"][0][-1]))
+
+
+def test_summary_reports_peak_speeds_of_the_run(six):
+    rows = six.summary_records()
+    for i, row in enumerate(rows):
+        assert row["peak_v"] == pytest.approx(np.nanmax(np.abs(six["v"][i])), rel=0.05)
+        assert row["peak_omega"] >= np.nanmax(np.abs(six["omega"][i])) - 1e-12
+    assert max(r["peak_v"] for r in rows) > 100.0          # the transients are violent

@@ -1,0 +1,131 @@
+"""Region-of-attraction maps and sweeps that any executor can run."""
+
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from polarsmc import Options, scenario, simulate
+from polarsmc.experiments import parallel_summary, random_postures
+from polarsmc.regions import MAPS, map_cases, map_verdict, region_map
+
+from polarsmc import Case
+
+
+def test_map_grid_is_centred_on_the_reference_start():
+    spec, cases, grid = map_cases("line", n=5, headings=4)
+    assert len(cases) == len(grid) == 100
+    xr, yr, _ = spec.reference.start.cartesian()
+    assert grid["x0"].mean() == pytest.approx(xr) and grid["y0"].mean() == pytest.approx(yr)
+    assert grid["x0"].max() - grid["x0"].min() == pytest.approx(2 * spec.half_width)
+    assert sorted(grid["theta0"].unique()) == pytest.approx([0, np.pi / 2, np.pi, 1.5 * np.pi])
+    x, y, th = cases[7].robot.cartesian()
+    assert (x, y, th) == pytest.approx(tuple(grid.iloc[7]))
+
+
+@pytest.fixture(scope="module")
+def cases():
+    ref = scenario(1).reference
+    return [Case(ref, p, duration=4.0) for p in random_postures(40, seed=9)]
+
+
+def test_parallel_summary_is_bit_identical_whatever_runs_it(cases):
+    kw = dict(options=Options(system="continuous"), seed=3)
+    whole = pd.DataFrame(simulate(cases, record_interval=None, seed=3,
+                                  options=kw["options"]).summary_records())
+    here = parallel_summary(cases, chunk=7, **kw)
+    with ThreadPoolExecutor(2) as ex:
+        threads = parallel_summary(cases, chunk=11, executor=ex, **kw)
+    # numba's worker threads make fork unsafe: a process pool must spawn its workers
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        procs = parallel_summary(cases, chunk=9, executor=ex, **kw)
+    for other in (here, threads, procs):
+        pd.testing.assert_frame_equal(other.drop(columns="label"),
+                                      whole.drop(columns="label"), check_exact=True)
+
+
+def test_progress_counts_every_run(cases):
+    seen = []
+    parallel_summary(cases, chunk=15, progress=seen.append)
+    assert seen == [15, 15, 10]
+
+
+def test_region_map_kinds_and_verdict():
+    t = region_map("point", n=4, headings=2, options=Options(system="continuous"))
+    assert len(t) == 32
+    assert set(t["kind"]) <= {"converged", "diverged", "singular", "stalled", "not settled"}
+    v = map_verdict(t)
+    assert v["runs"] == 32
+    assert v["converged"] == pytest.approx((t["kind"] == "converged").mean())
+    counted = sum(v[k] for k in ("diverged", "singular", "stalled", "not settled"))
+    assert counted == (t["kind"] != "converged").sum()
+    # D0 is the determinant at t = 0: bounded by 1 +- k0 sqrt(2)
+    assert t["D0"].abs().max() <= 1 + 1.1 * np.sqrt(2) + 1e-12
+
+
+def test_map_failure_kinds_are_told_apart():
+    """A failed run keeps its own status as its kind; a finished run outside the
+    tolerance is 'not settled', not lumped with the others."""
+    from polarsmc.experiments import CONVERGED
+
+    t = region_map("point", n=3, headings=2, options=Options(derivative="exact"))
+    failed = t["status"] != "ok"
+    assert failed.any()
+    assert (t.loc[failed, "kind"] == t.loc[failed, "status"]).all()
+    ok = ~failed
+    met = CONVERGED.met(t)
+    assert (t.loc[ok & met, "kind"] == "converged").all()
+    assert (t.loc[ok & ~met, "kind"] == "not settled").all()
+
+
+def test_cli_sweep_writes_the_map_it_prints(tmp_path, capsys):
+    import json
+
+    from polarsmc.cli import main
+
+    out = tmp_path / "m.parquet"
+    code = main(["sweep", "--map", "point", "--grid", "3", "--headings", "2", "--out",
+                 str(out), "--no-progress"])
+    printed, err = capsys.readouterr()
+    assert code == 0, err
+    verdict = json.loads(printed)
+    table = pd.read_parquet(out)
+    api = region_map("point", n=3, headings=2, options=Options(system="continuous"))
+    assert len(table) == verdict["runs"] == 18
+    np.testing.assert_array_equal(table["position_error"], api["position_error"])
+    assert verdict["converged"] == pytest.approx((api["kind"] == "converged").mean())
+    csv = tmp_path / "m.csv"
+    assert main(["sweep", "--map", "point", "--grid", "2", "--headings", "1", "--out",
+                 str(csv), "--system", "sampled", "--workers", "2"]) == 0
+    assert len(pd.read_csv(csv)) == 4
+    capsys.readouterr()
+    assert main(["sweep", "--map", "point", "--out", str(tmp_path / "m.txt")]) == 2
+    assert main(["sweep", "--map", "moon", "--out", str(csv)]) == 2
+    assert main(["sweep", "--map", "line", "--grid", "0", "--out", str(csv)]) == 2
+
+
+def test_a_local_dask_cluster_gives_the_same_table(cases):
+    import warnings
+
+    distributed = pytest.importorskip("distributed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1,
+                                           processes=True, dashboard_address=None,
+                                           host="127.0.0.1")
+        with cluster, distributed.Client(cluster) as client:
+            kw = dict(options=Options(system="continuous"), seed=3)
+            on_dask = parallel_summary(cases, chunk=8, executor=client.get_executor(), **kw)
+    here = parallel_summary(cases, chunk=40, **kw)
+    pd.testing.assert_frame_equal(on_dask, here, check_exact=True)
+
+
+def test_cli_reports_an_unreachable_scheduler(tmp_path, capsys):
+    from polarsmc.cli import main
+
+    code = main(["sweep", "--map", "point", "--grid", "2", "--out", str(tmp_path / "m.csv"),
+                 "--scheduler", "tcp://127.0.0.1:9"])
+    out, err = capsys.readouterr()
+    assert code == 2 and "cannot reach the dask scheduler" in err and out == ""
