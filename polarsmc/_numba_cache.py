@@ -129,17 +129,48 @@ def intact(path: Path) -> bool:
     return bool(elves) and all(_elf_ok(b) for b in elves)
 
 
+#: Sizes and modification times of the cache files last found intact: a file that has not
+#: changed since is not unpickled again.
+STAMP = "polarsmc-intact.json"
+
+
+def _signature(path: Path) -> list:
+    st = path.stat()
+    return [st.st_size, st.st_mtime_ns]
+
+
 def verify(target: Path) -> int:
     """Delete the cached functions any of whose files is damaged (a truncated index, a
     garbled object file), so that numba compiles them again instead of failing, or LLVM
-    aborting.  Returns how many files were discarded."""
-    bad = set()
+    aborting.  Files unchanged since they were last found intact are not read again.
+    Returns how many files were discarded."""
+    import json
+
+    try:
+        known = json.loads((target / STAMP).read_text())
+    except (OSError, ValueError):
+        known = {}
+    bad, seen = set(), {}
     for path in _entries(target):
-        if path not in bad and not intact(path):
+        if path in bad:
+            continue
+        rel = str(path.relative_to(target))
+        sig = _signature(path)
+        if known.get(rel) == sig or intact(path):
+            seen[rel] = sig
+        else:
             bad.update(_group(path))
     for path in bad:
         try:
             path.unlink()
+        except OSError:
+            pass
+    if seen != known:
+        try:
+            tmp = target / f"{STAMP}.{os.getpid()}.tmp"
+            tmp.write_text(json.dumps({k: v for k, v in seen.items()
+                                       if not (target / k) in bad}))
+            os.replace(tmp, target / STAMP)
         except OSError:
             pass
     if bad:
