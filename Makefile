@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 EXTRAS := test,book,dev,sweep
 
-.PHONY: venv book test bench bench-compare lock lab clean
+.PHONY: venv book test bench bench-compare identity lock lab clean
 
 venv: $(STAMP)
 
@@ -32,6 +32,10 @@ bench: venv
 # the simulator's speed beside another commit's: make bench-compare REV=HEAD~1
 bench-compare: venv
 	$(BIN)/python benchmarks/side_by_side.py $(REV)
+
+# results beside another commit's, configuration by configuration: make identity REV=...
+identity: venv
+	$(BIN)/python benchmarks/identity.py $(REV)
 
 lock: venv
 	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep \

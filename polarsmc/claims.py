@@ -155,6 +155,23 @@ def _scenario5(six):
                   float(toward.position_error.max())})
 
 
+def _region():
+    from .regions import map_verdict, region_map
+
+    cont = Options(system="continuous")
+    line = map_verdict(region_map("line", n=16, options=cont))
+    far = map_verdict(region_map("far-line", n=16, options=cont))
+    return Claim("convergence from any initial posture but a small region around the origin",
+                 "10_region",
+                 f"fails in continuous time: {line['converged']:.0%} of a 16 x 16 x 4 grid "
+                 "of starts around Scenario 1's line converge, the failures not near the "
+                 f"origin; the same line 50 m away converges from {far['converged']:.0%}",
+                 line["converged"] < 0.95 and far["converged"] >= 0.99
+                 and line["failed near the origin"] <= line["failed farther out"],
+                 {"line map converged": line["converged"],
+                  "far-line map converged": far["converged"]})
+
+
 def _large_errors():
     study = initial_posture_study(scenario(1).reference, random_postures(200, seed=2004),
                                   disturbance=Disturbance(kind="clipped"), seed=7, label="mc")
@@ -184,7 +201,7 @@ def ledger(seed: int = 0) -> list[Claim]:
                      record_interval=None)
     return [_theorem1(S, exact), _heading_forward(S), _n_surface(S), _heading_mode(),
             _chattering(), _remark1(S), _remark2(S), _remark3(six, S), _scenario4(six),
-            _scenario5(six), _large_errors()]
+            _scenario5(six), _region(), _large_errors()]
 
 
 def ledger_table(claims: list[Claim]):

@@ -68,6 +68,10 @@ class KernelOptions(NamedTuple):
     max_step: float
     disturbed: bool         #: the disturbance is not zero (its hold instants bound steps)
     hold: float             #: stop once settled this long (s); 0 runs to the horizon
+    tau_m: float            #: wheel torques (19) for the summary: r m / 2
+    tau_i: float            #: r I0 / (2 b)
+    tau_f: float            #: r m d / 2
+    tau_b: float            #: b
 
 
 #: Per-run state carried between blocks of control steps.
@@ -92,6 +96,7 @@ TALLY = np.dtype([
     ("switches", "i8"),
     ("unsettled_distance", "f8"), ("unsettled_heading", "f8"),
     ("peak_u1", "f8"), ("peak_u2", "f8"), ("peak_v", "f8"), ("peak_omega", "f8"),
+    ("peak_torque", "f8"),
     ("time_heading", "f8"), ("min_det", "f8"),
     ("steps", "i8"),          # continuous system: steps tried, accepted or not
 ], align=True)

@@ -99,6 +99,10 @@ def _tally(tally, t, dt, last, mode, distance, theta_e, v, omega, u1, u2, opt):
     tally.peak_u2 = max(tally.peak_u2, abs(u2))
     tally.peak_v = max(tally.peak_v, abs(v))
     tally.peak_omega = max(tally.peak_omega, abs(omega))
+    # wheel torques of the computed torque (19), tau = H u + F(z), z_r_dot = 0
+    common = opt.tau_m * u1 - opt.tau_f * omega * omega
+    turn = opt.tau_i * u2 + opt.tau_f * v * omega / opt.tau_b
+    tally.peak_torque = max(tally.peak_torque, abs(common - turn), abs(common + turn))
     if t > 0.0:
         tally.tv_v += abs(v - tally.prev_v)
         tally.tv_omega += abs(omega - tally.prev_omega)

@@ -37,7 +37,9 @@ def summary_records(result) -> list[dict]:
     position error; ``effort`` = integral of ``u1**2 + u2**2``; ``tv_v`` and ``tv_omega``, the
     total variation of v and omega over the control samples (the chattering index);
     ``peak_u1``, ``peak_u2`` (m/s^2, rad/s^2) and ``peak_v``, ``peak_omega`` over the
-    run, so that a run that converges through huge inputs shows it; ``mode_switches``; ``time_heading_mode``; ``min_det`` (the
+    run, so that a run that converges through huge inputs shows it, and ``peak_torque``,
+    the largest wheel torque (N m) the computed torque (19) applies to the run's robot;
+    ``mode_switches``; ``time_heading_mode``; ``min_det`` (the
     smallest ``|det|`` of the ``exact`` reading met in a position mode); ``solver_steps``
     (the continuous system's steps tried; 0 for the sampled system).
     """
@@ -72,6 +74,7 @@ def summary_records(result) -> list[dict]:
             "peak_u2": float(a["peak_u2"]),
             "peak_v": float(a["peak_v"]),
             "peak_omega": float(a["peak_omega"]),
+            "peak_torque": float(a["peak_torque"]),
             "mode_switches": int(a["switches"]),
             "time_heading_mode": float(a["time_heading"]),
             "min_det": float(a["min_det"]),

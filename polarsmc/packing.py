@@ -10,6 +10,7 @@ import numpy as np
 
 from .enums import Controller, Derivative, Origin, Signum, System
 from .layout import GAINS, STATE, TALLY, KernelOptions, LawGains
+from .dynamics import Robot
 from .params import Gains, Options, Switching
 
 __all__ = ["law_gains", "kernel_options", "gains_records", "initial_state", "segments",
@@ -37,7 +38,7 @@ def law_gains(gains: Gains) -> LawGains:
 
 
 def kernel_options(options: Options | None = None, switching: Switching | None = None,
-                   disturbed: bool = True) -> KernelOptions:
+                   disturbed: bool = True, robot: Robot | None = None) -> KernelOptions:
     """The options and supervisor thresholds as one :class:`~polarsmc.layout.KernelOptions`.
 
     Parameters
@@ -48,6 +49,8 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         Default ``Switching()``.
     disturbed : bool
         Whether the disturbance is other than zero.
+    robot : Robot, optional
+        Whose wheel torques (19) the summary reports; default ``Robot()``.
 
     Returns
     -------
@@ -59,6 +62,7 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
     True
     """
     o = Options() if options is None else options
+    rb = Robot() if robot is None else robot
     sw = Switching() if switching is None else switching
     kg = o.kanayama
     return KernelOptions(
@@ -73,7 +77,9 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kg.kv,
         system=int(System.from_name(o.system)), rtol=o.rtol, atol=o.atol,
         max_step=o.max_step, disturbed=disturbed,
-        hold=0.0 if o.early_exit is None else o.early_exit)
+        hold=0.0 if o.early_exit is None else o.early_exit,
+        tau_m=0.5 * rb.r * rb.m, tau_i=0.5 * rb.r * rb.I0 / rb.b, tau_f=0.5 * rb.r * rb.m * rb.d,
+        tau_b=rb.b)
 
 
 def gains_records(gains_list) -> np.ndarray:

@@ -17,6 +17,7 @@ from . import checks
 from ._numba_cache import call_recovering
 from .case import Case
 from .disturbance import fill, streams
+from .dynamics import Robot
 from .enums import Status
 from .layout import SIGNAL, SIGNALS
 from .continuous import run_continuous_block
@@ -37,7 +38,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
              options: Options | None = None, switching: Switching | None = None,
              disturbance: Disturbance | None = None, seed=0, duration: float | None = None,
              record_interval: float | None = 0.01, block: int = 2000,
-             limits: checks.Limits | None = None) -> SimResult:
+             limits: checks.Limits | None = None, robot: Robot | None = None) -> SimResult:
     """Simulate the closed loop of Table I for one case or a batch of cases.
 
     Parameters
@@ -68,6 +69,9 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         Bounds on the number of robot-steps and the memory, checked before anything runs
         (default :class:`~polarsmc.checks.Limits`: 1e10 steps, 4 GiB);
         ``Limits(None, None)`` lifts them.
+    robot : Robot, optional
+        The robot whose wheel torques (19) the summary reports (``peak_torque``);
+        default :class:`~polarsmc.dynamics.Robot`.  The closed loop does not depend on it.
 
     Returns
     -------
@@ -103,7 +107,10 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     state = initial_state(cases)
     seg_t, seg_v, seg_w, n_seg = segments(cases)
     gains_rec = gains_records(gains_list)
-    opt = kernel_options(options, switching, disturbed=disturbance.kind != "none")
+    if robot is not None and not isinstance(robot, Robot):
+        raise ParameterError("robot must be a Robot")
+    opt = kernel_options(options, switching, disturbed=disturbance.kind != "none",
+                         robot=robot)
     kernel = run_continuous_block if options.system == "continuous" else run_block
     tally = empty_tally(n)
     rec = _nan_signals((n, max(n_rec, 1)))

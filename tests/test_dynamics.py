@@ -39,3 +39,20 @@ def test_wheel_torques_along_a_run():
     expected = computed_torque((r["v"][0][k], r["omega"][0][k]), (0, 0),
                                (r["u1"][0][k], r["u2"][0][k]), robot)
     np.testing.assert_allclose(tau[k], expected)
+
+
+def test_summary_peak_torque_is_that_of_the_computed_torque():
+    """peak_torque is max |tau| of (19) over the control samples: the recorded torques of
+    dynamics.wheel_torques at every sample reach it."""
+    import numpy as np
+
+    from polarsmc import Disturbance, scenario, simulate
+    from polarsmc.dynamics import Robot, wheel_torques
+
+    for robot in (Robot(), Robot(m=3.0, I_c=0.1, r=0.1, b=0.2, d=0.02)):
+        r = simulate(scenario(4, duration=3.0), record_interval=1e-3, robot=robot,
+                     disturbance=Disturbance(kind="none"))
+        tau = wheel_torques(r, 0, robot)
+        peak = r.summary_records()[0]["peak_torque"]
+        assert peak == np.abs(tau).max() or abs(peak / np.abs(tau).max() - 1) < 1e-12
+        assert peak > 100.0
