@@ -20,8 +20,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-
-ROOT = Path(__file__).resolve().parents[1]
+from _worktree import ROOT, worktree
 
 PROBE = r"""
 import pickle, sys
@@ -79,16 +78,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("rev", help="the commit to compare with")
     args = p.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        other = Path(tmp) / "other"
-        subprocess.run(["git", "worktree", "add", "--detach", str(other), args.rev],
-                       cwd=ROOT, check=True, capture_output=True)
-        try:
-            theirs = _run(other, Path(tmp) / "theirs.pkl")
-            ours = _run(ROOT, Path(tmp) / "ours.pkl")
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(other)], cwd=ROOT,
-                           check=False, capture_output=True)
+    with worktree(args.rev) as other, tempfile.TemporaryDirectory() as tmp:
+        theirs = _run(other, Path(tmp) / "theirs.pkl")
+        ours = _run(ROOT, Path(tmp) / "ours.pkl")
     identical = 0
     for name in ours:
         a, b = ours[name], theirs[name]

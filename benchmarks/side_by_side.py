@@ -15,11 +15,10 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from _worktree import ROOT, worktree
 
 PROBE = r"""
 import json, sys, time
@@ -60,25 +59,18 @@ def main(argv=None) -> int:
     p.add_argument("rev", help="the commit to compare with, e.g. HEAD~3 or a hash")
     p.add_argument("--rounds", type=int, default=3)
     args = p.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        other = Path(tmp) / "other"
-        subprocess.run(["git", "worktree", "add", "--detach", str(other), args.rev],
-                       cwd=ROOT, check=True, capture_output=True)
-        try:
-            trees = {"this tree": ROOT, args.rev: other}
-            for tree in trees.values():          # compile and cache both before timing
-                _probe(tree)
-                _cli(tree)
-            best = {name: {"six": 1e9, "batch": 1e9, "cli": 1e9} for name in trees}
-            for _ in range(args.rounds):
-                for name, tree in trees.items():
-                    fig = _probe(tree)
-                    fig["cli"] = min(_cli(tree) for _ in range(3))
-                    for k, v in fig.items():
-                        best[name][k] = min(best[name][k], v)
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(other)], cwd=ROOT,
-                           check=False, capture_output=True)
+    with worktree(args.rev) as other:
+        trees = {"this tree": ROOT, args.rev: other}
+        for tree in trees.values():              # compile and cache both before timing
+            _probe(tree)
+            _cli(tree)
+        best = {name: {"six": 1e9, "batch": 1e9, "cli": 1e9} for name in trees}
+        for _ in range(args.rounds):
+            for name, tree in trees.items():
+                fig = _probe(tree)
+                fig["cli"] = min(_cli(tree) for _ in range(3))
+                for k, v in fig.items():
+                    best[name][k] = min(best[name][k], v)
     print(f"{'figure (best of rounds, s)':34s}" + "".join(f"{n:>16s}" for n in best))
     labels = {"six": "six scenarios, warm", "batch": "batch of 1000 x Scenario 1",
               "cli": "run --scenario all --json process"}

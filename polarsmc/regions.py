@@ -22,7 +22,7 @@ from .case import Case
 from .controllers import determinant, g_vector, row_sign
 from .enums import Mode, Signum
 from .experiments import CONVERGED, Tolerance, parallel_summary
-from .kinematics import cartesian_to_polar
+from .kinematics import cartesian_to_polar, wrap_angle
 from .packing import law_gains
 from .params import Disturbance, Gains, Options
 from .reference import Posture, Reference
@@ -180,8 +180,7 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
     table = grid.join(summary.drop(columns=["run"]))
     table["rho0"] = [c.robot.rho for c in cases]
     table["rho_r0"] = spec.reference.start.rho
-    table["alpha0"] = np.angle(np.exp(1j * np.array(
-        [c.robot.phi - c.robot.theta for c in cases])))
+    table["alpha0"] = wrap_angle(np.array([c.robot.phi - c.robot.theta for c in cases]))
     table["theta_e0"] = [tracking_errors(0.0, 0.0, c.robot.theta, 0.0, 0.0,
                                          spec.reference.start.theta)[2] for c in cases]
     table["D0"] = [_initial_determinant(c, gains, options) for c in cases]
