@@ -34,8 +34,11 @@ book: venv
 pdf: venv
 	$(BIN)/python book/_ext/pdf.py
 
+# both cores: tests are shared out a file at a time (an executed notebook is one file, so
+# nbval runs its cells in order in one kernel); XDIST= runs the suite serially
+XDIST ?= -n 2 --dist loadfile
 test: book
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest $(XDIST)
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

@@ -7,18 +7,47 @@ coordinates, as a tested package.
 ['ok']
 """
 
-from ._numba_cache import configure as _configure_cache
+import os as _os
+import signal as _signal
+import sys as _sys
 
-CACHE_DIR = _configure_cache()          # before any compiled function is defined
 
-from .case import Case  # noqa: E402
-from .checks import Limits
-from .params import Actuators, Disturbance, Gains, Options, ParameterError, Repaired, \
-    Switching
-from .reference import Posture, Reference
-from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
-from .result import SimResult
-from .simulate import simulate
+def _is_cli_process() -> bool:
+    """Whether this process is the command line (``python -m polarsmc`` or the
+    ``polarsmc`` script): its imports (numba's, a few seconds cold) run before
+    :func:`polarsmc.cli.main` can handle a signal, so this module does it meanwhile."""
+    argv = getattr(_sys, "orig_argv", [])
+    return (argv[1:3] == ["-m", "polarsmc"]
+            or bool(_sys.argv) and _os.path.basename(_sys.argv[0]) == "polarsmc")
+
+
+def _starting_up(status: int, what: str):
+    try:
+        print(f"polarsmc: {what} while starting; nothing was written", file=_sys.stderr)
+    except OSError:
+        pass
+    raise SystemExit(status)
+
+
+if _is_cli_process():                   # cli.main installs its own handler later
+    _signal.signal(_signal.SIGTERM, lambda *_: _starting_up(143, "terminated"))
+try:
+    from ._numba_cache import configure as _configure_cache
+
+    CACHE_DIR = _configure_cache()      # before any compiled function is defined
+
+    from .case import Case
+    from .checks import Limits
+    from .params import Actuators, Disturbance, Gains, Options, ParameterError, \
+        Repaired, Switching
+    from .reference import Posture, Reference
+    from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
+    from .result import SimResult
+    from .simulate import simulate
+except KeyboardInterrupt:
+    if not _is_cli_process():           # a library import: Ctrl-C is the caller's
+        raise
+    _starting_up(130, "interrupted")
 
 __all__ = ["Actuators", "Case", "Disturbance", "Gains", "Limits", "Options", "ParameterError",
            "Posture", "Reference", "Repaired", "Scenario", "SimResult", "Switching", "scenario",

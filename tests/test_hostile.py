@@ -173,6 +173,16 @@ def _interrupt_after(args, sig, delay):
     return p.returncode, err
 
 
+@pytest.mark.parametrize("sig, status, word", [(signal.SIGINT, 130, "interrupted"),
+                                               (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_while_the_cli_starts_gives_its_status_and_one_line(sig, status, word):
+    """0.3 s in, the process is still importing numba (about 1 s here), before
+    cli.main's handlers exist; the package answers for it (found under load by xdist)."""
+    code, err = _interrupt_after(["run", "--scenario", "1", "--duration", "1"], sig, 0.3)
+    assert code == status, err
+    assert err.count("\n") == 1 and word in err and "Traceback" not in err
+
+
 @pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 @pytest.mark.parametrize("delay", [1.5, 3.0])
 def test_interrupted_csv_leaves_the_old_file_or_the_whole_new_one(sig, status, delay,
