@@ -151,7 +151,9 @@ def reaching_residual(result, run: int = 0, *, amplify: bool = True):
     Q = np.array([g.q1, g.q2])
     P = np.array([g.p1, g.p2])
     code = Signum.from_name(result.options.signum)
-    sat = np.vectorize(lambda x: switch(x, code, w))(s)
+    sat = np.full_like(s, np.nan)           # NaN after a run stopped: no switch there
+    live = np.all(np.isfinite(s), axis=1)
+    sat[live] = np.vectorize(lambda x: switch(x, code, w), otypes=[float])(s[live])
     Af = np.einsum("nij,nj->ni", A, f) if amplify else f
     rate = -Q * s - P * sat - Af
     ds = np.full_like(s, np.nan)

@@ -21,7 +21,20 @@ from .packing import kernel_options, law_gains
 from .params import Gains, Options, Repaired
 
 __all__ = ["surface_rate", "check_position_law", "input_matrix", "determinant_bound",
-           "domination_obstruction"]
+           "domination_obstruction", "sliding_rates"]
+
+
+def _surface(sign2, x_rho, x_phi, s_theta, h, k0, sigma_rho, sigma_phi, rho_c, alpha):
+    """(17) (``sign2 = 1``) or (32) (``-1``) in sympy: ``M (x + k0 h (sigma_rho,
+    sigma_phi / rho_c, 0))`` with ``x = (x_rho, x_phi, s_theta)`` the vector of
+    ``e_dot + K e`` and ``h`` for ``|s_theta|``."""
+    import sympy as sp
+
+    vec = sp.Matrix([x_rho + k0 * sigma_rho * h, x_phi + k0 / rho_c * sigma_phi * h,
+                     s_theta])
+    mat = sp.Matrix([[sp.cos(alpha), -rho_c * sp.sin(alpha), 0],
+                     [sign2 * sp.sin(alpha), sign2 * rho_c * sp.cos(alpha), 1]])
+    return mat * vec
 
 
 def surface_rate(kind: str = "M", band: bool = False):
@@ -57,10 +70,7 @@ def surface_rate(kind: str = "M", band: bool = False):
     s_th = (w - wr) + k3 * (tc - tr)
     wt = sp.symbols("w_theta", positive=True)
     h = s_th ** 2 / (2 * wt) + wt / 2 if band else st * s_th          # |s_theta| = sgn(s_theta) s_theta
-    vec = sp.Matrix([s_rho + k0 * sr * h, s_phi + k0 / rc * sf * h, s_th])
-    mat = sp.Matrix([[sp.cos(ac), -rc * sp.sin(ac), 0],
-                     [sg * sp.sin(ac), sg * rc * sp.cos(ac), 1]])
-    s = mat * vec
+    s = _surface(sg, s_rho, s_phi, s_th, h, k0, sr, sf, rc, ac)
     states = [rc, pc, tc, v, w, rr, pr, tr]
     rates = [v * sp.cos(ac), -v * sp.sin(ac) / rc, w, u1 - f1, u2 - f2,
              vr * sp.cos(ar), -vr * sp.sin(ar) / rr, wr]
@@ -250,3 +260,38 @@ def domination_obstruction():
     nonneg = all(all(coef > 0 for coef in sp.Poly(gap, S, C, er, ep).coeffs())
                  for gap in gaps if gap != 0)
     return {"minimum": low, "residual": residual, "gaps": gaps, "nonnegative": nonneg}
+
+
+def sliding_rates(kind: str = "M"):
+    """(29): the surface (17) or (32) at ``s = 0`` solved for the position-level rates, in
+    sympy.
+
+    With ``x_rho = d rho_e/dt + k1 rho_e``, ``x_phi = d phi_e/dt + k2 phi_e`` (the first
+    two entries of the vector in (17)), the switches ``sigma_rho``, ``sigma_phi`` and
+    ``h`` standing for ``|s_theta|`` or its smoothing, ``s = 0`` gives ``x_rho = -k0
+    sigma_rho h - c s_theta sin a`` and ``rho_c x_phi = -k0 sigma_phi h - c s_theta cos
+    a``, ``c = 1`` for (17) and ``-1`` for (32): the form the book's proof step uses.
+
+    Parameters
+    ----------
+    kind : {"M", "N"}
+        The surface.
+
+    Returns
+    -------
+    dict
+        ``solution`` (sympy's, for ``x_rho``, ``x_phi``) and ``residuals`` (the solution
+        minus the stated form), each of which must simplify to 0.
+    """
+    import sympy as sp
+
+    a, st, h = sp.symbols("a s_theta h", real=True)
+    rc, k0 = sp.symbols("rho_c k0", positive=True)
+    sr, sf, xr, xp = sp.symbols("sigma_rho sigma_phi x_rho x_phi", real=True)
+    c = 1 if kind == "M" else -1
+    sol = sp.solve(list(_surface(c, xr, xp, st, h, k0, sr, sf, rc, a)), [xr, xp],
+                   dict=True)[0]
+    stated = {xr: -k0 * sr * h - c * st * sp.sin(a),
+              xp: (-k0 * sf * h - c * st * sp.cos(a)) / rc}
+    return {"solution": sol,
+            "residuals": [sp.simplify(sol[x] - stated[x]) for x in (xr, xp)]}

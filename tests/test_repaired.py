@@ -209,6 +209,35 @@ def test_the_obstruction_symbolically():
     assert sum(g == 0 for g in ob["gaps"]) == 2       # the minimum: s_r = s_p = -s_t
 
 
+@pytest.mark.parametrize("kind, sign", [("M", 1), ("N", -1)])
+def test_on_the_surface_29_is_the_stated_form(kind, sign):
+    """s = 0 solved for x_rho = rho_e' + k1 rho_e and x_phi: the form the book's proof
+    uses; and the wrong sign of the s_theta term is not accepted."""
+    import sympy as sp
+
+    from polarsmc.symbolic import sliding_rates
+
+    out = sliding_rates(kind)
+    assert out["residuals"] == [0, 0]
+    sol = {str(k): v for k, v in out["solution"].items()}
+    a, st = sp.symbols("a s_theta", real=True)
+    h, k0, sr = sp.symbols("h", real=True), sp.symbols("k0", positive=True), \
+        sp.symbols("sigma_rho", real=True)
+    wrong = -k0 * sr * h + sign * st * sp.sin(a)
+    assert sp.simplify(sol["x_rho"] - wrong) != 0
+
+
+def test_reaching_residual_of_a_run_that_stopped_has_no_warning_and_no_nan():
+    """The paper's exact reading diverges in Scenario 4 within milliseconds: the instants
+    after the stop are NaN and are left out, silently (warnings are errors here)."""
+    r = simulate(scenario(4), options=Options(system="continuous", derivative="exact"),
+                 disturbance=Disturbance(kind="none"), record_interval=1e-3, duration=1.0)
+    assert r.status == ["diverged"]
+    res = reaching_residual(r, 0)
+    assert 0 < len(res) < 50
+    assert np.isfinite(res.to_numpy()).all()
+
+
 # ------------------------------------------------------------------ the smoothed |s_theta|
 
 SMOOTH = Options(controller="repaired", system="continuous")   # the default: w = 0.05
