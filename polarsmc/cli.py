@@ -16,7 +16,7 @@ import signal
 import sys
 from pathlib import Path
 
-from .params import CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, ParameterError
+from .params import CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, ParameterError, Repaired
 
 __all__ = ["main"]
 
@@ -142,11 +142,12 @@ def _parser() -> _Parser:
                      help="the paper's (chwa, default), the repaired one (k0 < 1/sqrt 2, "
                           "exact reading) or a comparison controller; with "
                           "--scenario all, the scenarios it applies to (aicardi: 2)")
-    run.add_argument("--repaired-k0", type=_number, default=0.65,
-                     help="k0 of --controller repaired, < 1/sqrt(2) (0.65)")
-    run.add_argument("--repaired-smooth-width", type=_width_or_none, default=0.05,
+    run.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
+                     help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
+    run.add_argument("--repaired-smooth-width", type=_width_or_none,
+                     default=Repaired.smooth_width,
                      help="width of the smoothed |s_theta| of --controller repaired, "
-                          "or 'none' for the surfaces' |s_theta| (0.05)")
+                          f"or 'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
     run.add_argument("--system", choices=("sampled", "continuous"), default="sampled",
                      help="the law sampled every dt (default), or evaluated at every "
                           "instant and integrated adaptively")
@@ -167,11 +168,12 @@ def _parser() -> _Parser:
     sw.add_argument("--controller", choices=CONTROLLERS, default="chwa",
                     help="the paper's (chwa, default), the repaired one or a comparison "
                          "controller (aicardi: the point map only)")
-    sw.add_argument("--repaired-k0", type=_number, default=0.65,
-                    help="k0 of --controller repaired, < 1/sqrt(2) (0.65)")
-    sw.add_argument("--repaired-smooth-width", type=_width_or_none, default=0.05,
+    sw.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
+                    help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
+    sw.add_argument("--repaired-smooth-width", type=_width_or_none,
+                    default=Repaired.smooth_width,
                     help="width of the smoothed |s_theta| of --controller repaired, "
-                         "or 'none' for the surfaces' |s_theta| (0.05)")
+                         f"or 'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
     sw.add_argument("--dt", type=_number, default=1e-3, help="control period (s)")
     sw.add_argument("--rtol", type=_number, default=1e-6, help="continuous system (1e-6)")
     sw.add_argument("--early-exit", type=_number, default=None,

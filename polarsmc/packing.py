@@ -40,7 +40,7 @@ def law_gains(gains: Gains, options: Options | None = None) -> LawGains:
     >>> law_gains(Gains()).k0
     1.1
     >>> law_gains(Gains(), Options(controller="repaired")).k0
-    0.65
+    0.5
     """
     lg = LawGains(*(float(getattr(gains, name)) for name in LawGains._fields
                     if name != "w_theta"))

@@ -468,8 +468,8 @@ def amplified_bounds(k0: float, fm1: float, fm2: float) -> tuple[float, float]:
 
     Examples
     --------
-    >>> [round(b, 4) for b in amplified_bounds(0.65, 0.5, 0.5)]
-    [0.9596, 0.9596]
+    >>> [round(b, 4) for b in amplified_bounds(0.5, 0.5, 0.5)]
+    [0.8536, 0.8536]
     """
     r = math.sqrt(2.0) * k0
     return (fm1 + r * fm2, (1.0 + r) * fm2)
@@ -519,7 +519,10 @@ class Repaired:
     ----------
     k0 : float
         Weight of ``|s_theta|`` in the surfaces, ``0 <= k0 < 1/sqrt(2)``
-        (:data:`REPAIRED_K0_MAX`).
+        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is the middle of the plateau
+        0.45-0.55 of a sweep of the region maps (chapter "A repaired controller"): from
+        0.6 on, the velocities escape in finite time from some far starts, where ``D``
+        approaches its floor ``1 - sqrt(2) k0``; at 0.7 a third of the starts fail.
     smooth_width : float or None
         A finite number ``> 0`` (default 0.05): the width ``w`` of the smoothed
         ``h(s_theta)``; ``None``: the surfaces' ``|s_theta|``.
@@ -527,7 +530,7 @@ class Repaired:
     Examples
     --------
     >>> round(Repaired().margin, 4)
-    0.0808
+    0.2929
     >>> Repaired(k0=0.75)
     Traceback (most recent call last):
     ...
@@ -536,7 +539,7 @@ class Repaired:
     (0.05, 0.0)
     """
 
-    k0: float = 0.65
+    k0: float = 0.5
     smooth_width: float | None = 0.05
 
     def __post_init__(self):
@@ -574,7 +577,7 @@ class Repaired:
         >>> Repaired().check(Gains(p2=0.7))
         Traceback (most recent call last):
         ...
-        polarsmc.params.ParameterError: p2 must be > (1 + sqrt(2) k0) fm2 = 0.9596 (the disturbance amplified by A = I + k0 sgn(s_theta) g e_2^T, repaired controller with k0=0.65), got p2=0.7
+        polarsmc.params.ParameterError: p2 must be > (1 + sqrt(2) k0) fm2 = 0.8536 (the disturbance amplified by A = I + k0 sgn(s_theta) g e_2^T, repaired controller with k0=0.5), got p2=0.7
         """
         rules = ("fm1 + sqrt(2) k0 fm2", "(1 + sqrt(2) k0) fm2")
         for i, (bound, rule) in enumerate(zip(self.amplified(gains), rules), start=1):

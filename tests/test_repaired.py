@@ -37,9 +37,12 @@ def test_k0_too_close_to_the_bound_for_det_tol_is_refused():
         Options(controller="repaired", repaired=Repaired(k0=0.7071), det_tol=1e-3)
 
 
-@pytest.mark.parametrize("gains, name", [(Gains(p2=0.9), "p2"), (Gains(p1=0.9), "p1"),
-                                         (Gains(p1=1.5, p2=3.0, fm2=1.2), "p1")])
+@pytest.mark.parametrize("gains, name", [(Gains(p2=0.8), "p2"), (Gains(p1=0.8), "p1"),
+                                         (Gains(p1=1.3, p2=3.0, fm2=1.2), "p1")])
 def test_p_that_does_not_dominate_the_amplified_disturbance_is_refused(gains, name):
+    i = int(name[1])
+    p, fm = getattr(gains, name), getattr(gains, f"fm{i}")
+    assert fm < p < Repaired().amplified(gains)[i - 1]      # the case the rule is for
     with pytest.raises(ParameterError, match=f"{name} must be > "):
         simulate(scenario(1), gains=gains, options=Options(controller="repaired"),
                  duration=0.01)
@@ -49,7 +52,7 @@ def test_p_that_does_not_dominate_the_amplified_disturbance_is_refused(gains, na
 
 def test_the_repaired_controller_takes_its_own_k0_and_the_exact_reading():
     opt = Options(controller="repaired", derivative="kinematic")
-    assert law_gains(Gains(), opt).k0 == 0.65
+    assert law_gains(Gains(), opt).k0 == Repaired().k0 != Gains().k0
     assert law_gains(Gains(), Options()).k0 == 1.1
     assert kernel_options(opt).derivative == 1       # Derivative.EXACT
 
@@ -95,7 +98,8 @@ def test_domination_in_both_rows_makes_the_determinant_negative(alpha, extra_rho
 def test_the_paper_k0_is_the_obstruction_and_the_repaired_k0_escapes_it():
     a = np.linspace(-np.pi, np.pi, 361)
     assert min(domination_determinant(x, 1.1, 1.1) for x in a) < -0.5
-    assert min(domination_determinant(x, 0.65, 0.65) for x in a) == pytest.approx(MARGIN)
+    k0 = Repaired().k0
+    assert min(domination_determinant(x, k0, k0) for x in a) == pytest.approx(MARGIN)
 
 
 # ------------------------------------------------------------------ along runs
@@ -310,10 +314,16 @@ def test_along_smoothed_runs_ds_dt_is_the_reaching_law_with_the_amplified_distur
 
 @pytest.mark.parametrize("kind", ["constant", "worst"])
 def test_scenario_6_under_the_disturbance_at_the_bound_stalls_only_without_smoothing(kind):
+    """At k0 = 0.65 (the first default, where the stall was found; at 0.5 this scenario
+    does not provoke it)."""
     d = Disturbance(kind=kind, bound=0.5)
-    smooth = simulate(scenario(6), options=SMOOTH, disturbance=d, record_interval=0.01)
+    k0 = 0.65
+    opt = Options(controller="repaired", system="continuous", repaired=Repaired(k0=k0))
+    smooth = simulate(scenario(6), options=opt, disturbance=d, record_interval=0.01)
     assert smooth.status == ["ok"]
-    assert _position_det(smooth).min() >= MARGIN - 1e-12
+    assert _position_det(smooth).min() >= 1.0 - math.sqrt(2.0) * k0 - 1e-12
     # the check can fail: the |s_theta| of the paper's surface stalls here
-    plain = simulate(scenario(6), options=REPAIRED, disturbance=d, record_interval=None)
+    plain = simulate(scenario(6), disturbance=d, record_interval=None,
+                     options=Options(controller="repaired", system="continuous",
+                                     repaired=Repaired(k0=k0, smooth_width=None)))
     assert plain.status == ["stalled"]
