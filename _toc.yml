@@ -15,6 +15,7 @@ chapters:
   - file: book/13_sensitivity
   - file: book/14_actuators
   - file: book/15_comparison
+  - file: book/16_repaired
   - file: book/12_animation
   - file: book/11_tables
   - file: book/09_environment
