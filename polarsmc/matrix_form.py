@@ -3,7 +3,9 @@
 The simulator evaluates the surfaces (17), (32) and the laws (20), (33) as compiled scalar
 formulas (:mod:`polarsmc.controllers`).  This module writes the same law as the paper
 writes it, with the matrices ``M`` (15), ``N`` (32) and their rates, ``g`` as ``M`` applied to
-the switching vector, and the exact reading's 2x2 system solved by ``numpy.linalg``.  It is
+the switching vector, and the exact reading's 2x2 system solved by ``numpy.linalg``; also
+the repaired controller's (``Options(controller="repaired")``: its ``k0``, the smoothed
+``h(s_theta)``, always solved).  It is
 slower and divides by ``rho_c``; it exists so that the compiled law can be tested against an
 independent derivation (``tests/test_kernel.py``), and both against sympy
 (``tests/test_symbolic.py``).  The small compiled building blocks (the kinematics, the
@@ -18,7 +20,7 @@ from .enums import Derivative, Signum
 from .kinematics import M_dot, M_matrix, N_dot, N_matrix, polar_rates, wrap_angle
 from .params import Options
 from .reference import reference_accelerations, reference_rates
-from .surfaces import switch, switch_rate
+from .surfaces import abs_smooth, switch, switch_rate
 
 __all__ = ["tracking_errors", "surface", "g_vector", "determinant", "position_law"]
 
@@ -27,6 +29,14 @@ _switch = np.vectorize(switch, otypes=[float])
 
 def _codes(options):
     return Signum.from_name(options.signum), options.boundary_layer
+
+
+def _weight(gains, options):
+    """``(k0, w)``: the weight of ``|s_theta|`` and the width of its smoothing ``h`` (0:
+    ``|s_theta|`` itself), the paper's or the repaired controller's."""
+    if options.controller == "repaired":
+        return options.repaired.k0, options.repaired.w_theta
+    return gains.k0, 0.0
 
 
 def tracking_errors(q_c, q_r):
@@ -42,14 +52,17 @@ def _matrix(q, kind):
 def surface(q_c, e, e_dot, gains, options=Options(), kind="M"):
     """Surface (17) (``kind="M"``) or (32) (``kind="N"``) as ``M(q_c)`` times a vector.
 
-    Needs ``rho_c > 0``: the second entry of the vector divides by ``rho_c``.
+    Needs ``rho_c > 0``: the second entry of the vector divides by ``rho_c``.  With
+    ``Options(controller="repaired")``, its ``k0`` and ``h(s_theta)`` for ``|s_theta|``.
     """
     signum, width = _codes(options)
+    k0, w_theta = _weight(gains, options)
     s_rho, s_phi, s_theta = np.asarray(e_dot, float) + np.array(
         [gains.k1, gains.k2, gains.k3]) * np.asarray(e, float)
+    h = abs_smooth(s_theta, w_theta)[0]
     vec = np.array([
-        s_rho + gains.k0 * switch(e[0], signum, width) * abs(s_theta),
-        s_phi + gains.k0 / q_c[0] * switch(e[1], signum, width) * abs(s_theta),
+        s_rho + k0 * switch(e[0], signum, width) * h,
+        s_phi + k0 / q_c[0] * switch(e[1], signum, width) * h,
         s_theta,
     ])
     return _matrix(q_c, kind) @ vec
@@ -67,9 +80,12 @@ def g_vector(q_c, e, options=Options(), kind="M"):
 
 def determinant(q_c, e, s_theta, gains, options=Options(), kind="M"):
     """Determinant of ``I + k0 sgn(s_theta) g e_2^T``, the exact reading's system matrix,
-    by ``numpy.linalg.det``; takes arrays of states."""
+    by ``numpy.linalg.det``; takes arrays of states (the repaired controller: its ``k0``
+    and ``h'(s_theta)`` for ``sgn(s_theta)``)."""
     g = g_vector(q_c, e, options, kind)
-    scale = gains.k0 * np.sign(s_theta)
+    k0, w_theta = _weight(gains, options)
+    slope = np.vectorize(lambda x: abs_smooth(x, w_theta)[1], otypes=[float])
+    scale = k0 * slope(s_theta)
     A = np.zeros(np.shape(g[0]) + (2, 2))
     A[..., 0, 0] = 1.0
     A[..., 0, 1] = scale * g[0]
@@ -83,9 +99,12 @@ def position_law(q_c, z_c, q_r, z_r, gains, options=Options(), kind="M"):
 
     Returns ``(u, s, det)``.  With ``options.derivative == "exact"`` the ``omega_c_dot``
     inside ``d/dt |s_theta|`` is the unknown ``u2`` and ``(I + k0 sgn(s_theta) g e_2^T) u = r``
-    is solved; the disturbance, being unknown, is left out.
+    is solved; the disturbance, being unknown, is left out.  ``Options(controller=
+    "repaired")``: its ``k0``, ``h(s_theta)`` and ``h'`` for ``|s_theta|`` and
+    ``sgn(s_theta)``, always solved exactly.
     """
     signum, width = _codes(options)
+    k0, w_theta = _weight(gains, options)
     q_c = np.asarray(q_c, float)
     q_r = np.asarray(q_r, float)
     rho_t = max(q_c[0], options.rho_eps)
@@ -107,15 +126,16 @@ def position_law(q_c, z_c, q_r, z_r, gains, options=Options(), kind="M"):
                       - w[1] * qc_dot[0] / q_c[0], 0.0])
     g = Mc @ w
     g_dot = Mc_dot @ w + Mc @ w_dot
-    sgn_t = np.sign(s_theta)
-    bracket_kin = gains.k0 * (sgn_t * gains.k3 * e_dot[2] * g + abs(s_theta) * g_dot)
+    h, h_dash = abs_smooth(s_theta, w_theta)
+    bracket_kin = k0 * (h_dash * gains.k3 * e_dot[2] * g + h * g_dot)
     P = np.array([gains.p1, gains.p2])
     Q = np.array([gains.q1, gains.q2])
     # Mr_dot qr_dot + Mr qr_ddot = z_r_dot, zero for piecewise-constant (v_r, omega_r)
     r = (Mc_dot @ (qr_dot - K * e) + Mc @ (qr_ddot - K * e_dot)
          - (Mr_dot @ qr_dot + Mr @ qr_ddot) - bracket_kin
          - Q * s - P * _switch(s, signum, width))
-    if Derivative.from_name(options.derivative) == Derivative.KINEMATIC:
+    if (options.controller != "repaired"
+            and Derivative.from_name(options.derivative) == Derivative.KINEMATIC):
         return r, s, 1.0
-    A = np.eye(2) + gains.k0 * sgn_t * np.outer(g, [0.0, 1.0])
+    A = np.eye(2) + k0 * h_dash * np.outer(g, [0.0, 1.0])
     return np.linalg.solve(A, r), s, float(np.linalg.det(A))

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from polarsmc import Gains, Options, Switching
+from polarsmc import Gains, Options, Repaired, Switching
 from polarsmc import matrix_form as mf
 from polarsmc.baselines import kanayama_control, robot_frame_errors
 from polarsmc.controllers import (determinant, g_vector, heading_control, next_mode,
@@ -46,6 +46,36 @@ def test_position_law_equals_the_matrix_form(x, kind, derivative, signum):
     scale = 1.0 + np.abs(u).max()
     np.testing.assert_allclose(got[0:2], u, rtol=1e-8, atol=1e-8 * scale)
     np.testing.assert_allclose(got[2:4], s, rtol=1e-9, atol=1e-9 * (1 + np.abs(s).max()))
+
+
+@settings(max_examples=300, deadline=None)
+@given(state, st.sampled_from(["M", "N"]), st.sampled_from([None, 0.05, 0.5]),
+       st.floats(-0.6, 0.6))
+def test_the_repaired_law_equals_the_matrix_form(x, kind, width, s_theta):
+    """The repaired controller (its k0, h(s_theta) and the exact solve) in both forms;
+    omega_c is set so that s_theta lands in and around the band of h."""
+    rc, pc, tc, v, _, rr, pr, tr, vr, wr = x
+    options = Options(controller="repaired", repaired=Repaired(smooth_width=width))
+    theta_e = tracking_errors(rc, pc, tc, rr, pr, tr)[2]
+    w = wr + s_theta - G.k3 * theta_e
+    mode = Mode.REVERSE if kind == "N" else Mode.POSITION
+    got = position_control(rc, pc, tc, v, w, rr, pr, tr, vr, wr,
+                           law_gains(G, options), kernel_options(options), mode)
+    u, s, det = mf.position_law((rc, pc, tc), (v, w), (rr, pr, tr), (vr, wr), G, options,
+                                kind=kind)
+    assert det >= Repaired().margin - 1e-12
+    np.testing.assert_allclose(got[5], det, rtol=1e-9, atol=1e-12)
+    scale = 1.0 + np.abs(u).max()
+    np.testing.assert_allclose(got[0:2], u, rtol=1e-8, atol=1e-8 * scale)
+    np.testing.assert_allclose(got[2:4], s, rtol=1e-9, atol=1e-9 * (1 + np.abs(s).max()))
+    if width:          # the oracle with |s_theta| gives another law inside the band
+        plain = Options(controller="repaired", repaired=Repaired(smooth_width=None))
+        u0 = mf.position_law((rc, pc, tc), (v, w), (rr, pr, tr), (vr, wr), G, plain,
+                             kind=kind)[0]
+        e = tracking_errors(rc, pc, tc, rr, pr, tr)
+        g = mf.g_vector((rc, pc, tc), e, options, kind)
+        if abs(s_theta) < 0.5 * width and np.abs(g).max() > 0.1:
+            assert np.abs(u0 - u).max() > 1e-9 * scale
 
 
 @given(state, st.sampled_from(["M", "N"]), st.sampled_from(["sat", "sign"]))
