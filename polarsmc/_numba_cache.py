@@ -139,6 +139,13 @@ def _signature(path: Path) -> list:
     return [st.st_size, st.st_mtime_ns]
 
 
+def _unchanged(path: Path, sig: list) -> bool:
+    try:
+        return _signature(path) == sig
+    except FileNotFoundError:
+        return False
+
+
 def verify(target: Path) -> int:
     """Delete the cached functions any of whose files is damaged (a truncated index, a
     garbled object file), so that numba compiles them again instead of failing, or LLVM
@@ -155,11 +162,15 @@ def verify(target: Path) -> int:
         if path in bad:
             continue
         rel = str(path.relative_to(target))
-        sig = _signature(path)
+        try:
+            sig = _signature(path)
+        except FileNotFoundError:           # removed by another process meanwhile
+            continue
         if known.get(rel) == sig or intact(path):
             seen[rel] = sig
-        else:
+        elif _unchanged(path, sig):         # still the very file that failed: damaged
             bad.update(_group(path))
+        # else: another process replaced it (numba writes by rename) while it was read
     for path in bad:
         try:
             path.unlink()

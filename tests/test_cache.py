@@ -23,6 +23,7 @@ def _python(code, env, cwd):
 
 
 def test_intact_cache_files_pass_the_check():
+    polarsmc.simulate(polarsmc.scenario(1), duration=0.01)   # compiled, hence cached
     files = list(polarsmc.CACHE_DIR.rglob("*.nb?"))
     assert files and all(_numba_cache.intact(p) for p in files)
 
@@ -67,6 +68,39 @@ def warm_cache(tmp_path_factory):
 def _loop_files(target):
     idx = next(target.rglob("loop.run_block-*.nbi"))
     return idx, sorted(idx.parent.glob(idx.name.split(".py")[0] + ".py*.nbc"))
+
+
+def test_a_file_replaced_while_it_is_checked_is_not_discarded(warm_cache, tmp_path,
+                                                              monkeypatch, recwarn):
+    """Another process renames a new version of a cache file into place while verify()
+    reads the old one: the read fails, but nothing is damaged, so nothing is deleted
+    and nothing is said; a file that fails and is still the same file is discarded."""
+    target = tmp_path / warm_cache.name
+    shutil.copytree(warm_cache, target)
+    index, objects = _loop_files(target)
+    (target / _numba_cache.STAMP).unlink(missing_ok=True)
+    real = _numba_cache.intact
+
+    def racing(path):
+        if path == index:                    # the writer's rename lands mid-read
+            data = path.read_bytes()
+            tmp = path.with_suffix(".tmp")
+            tmp.write_bytes(data + b"")
+            os.utime(tmp, ns=(1, 1))
+            os.replace(tmp, path)
+            return False
+        return real(path)
+
+    monkeypatch.setattr(_numba_cache, "intact", racing)
+    assert _numba_cache.verify(target) == 0
+    assert index.exists() and all(p.exists() for p in objects)
+    assert not [w for w in recwarn if "polarsmc:" in str(w.message)]
+    # the check can fail: the same failure on an unchanged file discards its group
+    monkeypatch.setattr(_numba_cache, "intact", lambda p: p != index and real(p))
+    (target / _numba_cache.STAMP).unlink(missing_ok=True)
+    with pytest.warns(RuntimeWarning, match="discarded"):
+        assert _numba_cache.verify(target) >= 2
+    assert not index.exists()
 
 
 @pytest.mark.parametrize("damage", ["truncated index", "garbled object", "cut object"])
