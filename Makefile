@@ -34,9 +34,12 @@ book: venv
 pdf: venv
 	$(BIN)/python book/_ext/pdf.py
 
-# both cores: tests are shared out a file at a time (an executed notebook is one file, so
-# nbval runs its cells in order in one kernel); XDIST= runs the suite serially
-XDIST ?= -n 2 --dist loadfile
+# Serial by default.  XDIST="-n 2 --dist loadfile" shares the suite out over both cores a
+# file at a time (an executed notebook is one file, so nbval keeps its cells in order in
+# one kernel), but a notebook's import can then find a compiled-code cache file while
+# another worker's test updates it, and warn into the cell (seen twice in CI dry runs;
+# the cause is not pinned down), so it is not the default.
+XDIST ?=
 test: book
 	$(BIN)/python -m pytest $(XDIST)
 

@@ -29,9 +29,8 @@ def main() -> int:
     shutil.rmtree(ROOT / "_build", ignore_errors=True)
     # what a reader runs: the notebooks executed two at a time, then the build (Makefile)
     build = timed(["make", "book"])
-    # on both cores, a notebook per worker, as `make test` runs it (the Makefile's XDIST)
-    nbval = timed([sys.executable, "-m", "pytest", "-q", "-n", "2", "--dist", "loadfile",
-                   "_build/jupyter_execute/book"])
+    # serially, as `make test` runs it (the Makefile's XDIST is empty by default)
+    nbval = timed([sys.executable, "-m", "pytest", "-q", "_build/jupyter_execute/book"])
     figures = {"book_clean_build_s": round(build, 1), "nbval_book_s": round(nbval, 1),
                "targets": {"book_clean_build_s": 180, "nbval_book_s": 180}}
     figures["all_targets_met"] = build <= 180 and nbval <= 180
