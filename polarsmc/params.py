@@ -519,10 +519,11 @@ class Repaired:
     ----------
     k0 : float
         Weight of ``|s_theta|`` in the surfaces, ``0 <= k0 < 1/sqrt(2)``
-        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is the middle of the plateau
-        0.45-0.55 of a sweep of the region maps (chapter "A repaired controller"): from
-        0.6 on, the velocities escape in finite time from some far starts, where ``D``
-        approaches its floor ``1 - sqrt(2) k0``; at 0.7 a third of the starts fail.
+        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is a round value inside the plateau
+        0 <= k0 <= 0.55 of a sweep of the line map, where every start converges (chapter
+        "A repaired controller"; k0 = 0 included, so the bounded D does the work, and
+        k0 > 0 helps the point map); from 0.6 on, the velocities escape in finite time
+        from some far starts during reaching; at 0.7 a third of the starts fail.
     smooth_width : float or None
         A finite number ``> 0`` (default 0.05): the width ``w`` of the smoothed
         ``h(s_theta)``; ``None``: the surfaces' ``|s_theta|``.
