@@ -101,6 +101,15 @@ _ACTUATOR_FLAGS = (("--speed-limit", "speed", "bound on |v_c| (m/s); none by def
                    ("--torque-limit", "torque", "bound on each wheel's torque (N m)"))
 
 
+def _add_repaired_flags(parser) -> None:
+    parser.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
+                        help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
+    parser.add_argument("--repaired-smooth-width", type=_width_or_none,
+                        default=Repaired.smooth_width,
+                        help="width of the smoothed |s_theta| of --controller repaired, or "
+                             f"'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
+
+
 def _add_actuator_flags(parser) -> None:
     for flag, _, text in _ACTUATOR_FLAGS:
         parser.add_argument(flag, type=_number, default=None, help=text)
@@ -142,12 +151,7 @@ def _parser() -> _Parser:
                      help="the paper's (chwa, default), the repaired one (k0 < 1/sqrt 2, "
                           "exact reading) or a comparison controller; with "
                           "--scenario all, the scenarios it applies to (aicardi: 2)")
-    run.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
-                     help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
-    run.add_argument("--repaired-smooth-width", type=_width_or_none,
-                     default=Repaired.smooth_width,
-                     help="width of the smoothed |s_theta| of --controller repaired, "
-                          f"or 'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
+    _add_repaired_flags(run)
     run.add_argument("--system", choices=("sampled", "continuous"), default="sampled",
                      help="the law sampled every dt (default), or evaluated at every "
                           "instant and integrated adaptively")
@@ -168,12 +172,7 @@ def _parser() -> _Parser:
     sw.add_argument("--controller", choices=CONTROLLERS, default="chwa",
                     help="the paper's (chwa, default), the repaired one or a comparison "
                          "controller (aicardi: the point map only)")
-    sw.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
-                    help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
-    sw.add_argument("--repaired-smooth-width", type=_width_or_none,
-                    default=Repaired.smooth_width,
-                    help="width of the smoothed |s_theta| of --controller repaired, "
-                         f"or 'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
+    _add_repaired_flags(sw)
     sw.add_argument("--dt", type=_number, default=1e-3, help="control period (s)")
     sw.add_argument("--rtol", type=_number, default=1e-6, help="continuous system (1e-6)")
     sw.add_argument("--early-exit", type=_number, default=None,

@@ -29,8 +29,8 @@ from .simulate import simulate
 from .surfaces import switch
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
-           "initial_posture_study", "sweep", "verdict", "determinant_along", "remark3_margin",
-           "follows_negative_speed", "parallel_summary", "lyapunov_along", "lyapunov_rises", "stays_bounded"]
+           "initial_posture_study", "sweep", "verdict", "determinant_along", "g_along",
+           "remark3_margin", "follows_negative_speed", "parallel_summary", "lyapunov_along", "lyapunov_rises", "stays_bounded"]
 
 
 @dataclass(frozen=True)
@@ -214,17 +214,39 @@ def determinant_along(result, run: int = 0, k0: float | None = None) -> np.ndarr
     """
     lg = law_gains(result.gains[run], result.options)
     k0 = lg.k0 if k0 is None else k0
+    g, s_theta, mode = g_along(result, run)
+    out = np.full(result.time.size, np.nan)
+    for j in np.flatnonzero(np.isfinite(mode)):
+        out[j] = determinant(k0, s_theta[j], g[j, 1], lg.w_theta)
+    return out
+
+
+def g_along(result, run: int = 0):
+    """``g`` of the surface in force (the switches of the run's options, the row sign of
+    its mode), ``s_theta`` and the mode at each recorded instant of a run.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``g`` (shape ``(n, 2)``), ``s_theta`` and ``mode`` (shape ``(n,)``); NaN after
+        the run stopped.
+    """
     signum = Signum.from_name(result.options.signum)
     width = result.options.boundary_layer
-    cols = [result[n][run] for n in ("phi", "theta", "rho_e", "phi_e", "s_theta", "mode")]
-    out = np.full(result.time.size, np.nan)
-    for j, (phi, theta, rho_e, phi_e, s_theta, mode) in enumerate(zip(*cols)):
-        if not np.isfinite(mode):
-            continue
-        g = g_vector(phi - theta, switch(rho_e, signum, width), switch(phi_e, signum, width),
-                     _mode_sign(int(mode)))
-        out[j] = determinant(k0, s_theta, g[1], lg.w_theta)
-    return out
+    cols = [result[n][run] for n in ("phi", "theta", "rho_e", "phi_e", "mode")]
+    g = np.full((result.time.size, 2), np.nan)
+    for j, (phi, theta, rho_e, phi_e, mode) in enumerate(zip(*cols)):
+        if np.isfinite(mode):
+            g[j] = g_vector(phi - theta, switch(rho_e, signum, width),
+                            switch(phi_e, signum, width), _mode_sign(int(mode)))
+    return g, np.asarray(result["s_theta"][run], float), np.asarray(result["mode"][run], float)
 
 
 def lyapunov_along(result, run: int = 0):

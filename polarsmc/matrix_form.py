@@ -18,6 +18,7 @@ import numpy as np
 
 from .enums import Derivative, Signum
 from .kinematics import M_dot, M_matrix, N_dot, N_matrix, polar_rates, wrap_angle
+from .packing import law_gains
 from .params import Options
 from .reference import reference_accelerations, reference_rates
 from .surfaces import abs_smooth, switch, switch_rate
@@ -33,10 +34,10 @@ def _codes(options):
 
 def _weight(gains, options):
     """``(k0, w)``: the weight of ``|s_theta|`` and the width of its smoothing ``h`` (0:
-    ``|s_theta|`` itself), the paper's or the repaired controller's."""
-    if options.controller == "repaired":
-        return options.repaired.k0, options.repaired.w_theta
-    return gains.k0, 0.0
+    ``|s_theta|`` itself), the paper's or the repaired controller's, as the compiled law
+    takes them (:func:`~polarsmc.packing.law_gains`)."""
+    lg = law_gains(gains, options)
+    return lg.k0, lg.w_theta
 
 
 def tracking_errors(q_c, q_r):

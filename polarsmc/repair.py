@@ -24,9 +24,8 @@ import itertools
 
 import numpy as np
 
-from .controllers import g_vector
 from .enums import Mode, Signum
-from .experiments import _mode_sign
+from .experiments import g_along
 from .packing import law_gains
 from .params import amplified_bounds
 from .surfaces import abs_smooth, switch
@@ -89,18 +88,11 @@ def amplification(result, run: int = 0, k0: float | None = None) -> np.ndarray:
     """
     lg = law_gains(result.gains[run], result.options)
     k0 = lg.k0 if k0 is None else k0
-    code = Signum.from_name(result.options.signum)
-    w = result.options.boundary_layer
-    cols = [result[n][run] for n in ("phi", "theta", "rho_e", "phi_e", "s_theta", "mode")]
+    g, s_theta, mode = g_along(result, run)
     out = np.full((result.time.size, 2, 2), np.nan)
-    for j, (phi, theta, rho_e, phi_e, s_theta, mode) in enumerate(zip(*cols)):
-        if not np.isfinite(mode):
-            continue
-        out[j] = np.eye(2)
-        if int(mode) in (Mode.POSITION, Mode.REVERSE):
-            g = g_vector(phi - theta, switch(rho_e, code, w), switch(phi_e, code, w),
-                         _mode_sign(int(mode)))
-            out[j, :, 1] += k0 * abs_smooth(s_theta, lg.w_theta)[1] * np.asarray(g)
+    out[np.isfinite(mode)] = np.eye(2)
+    for j in np.flatnonzero(np.isin(mode, (Mode.POSITION, Mode.REVERSE))):
+        out[j, :, 1] += k0 * abs_smooth(s_theta[j], lg.w_theta)[1] * g[j]
     return out
 
 
