@@ -11,12 +11,12 @@ chapters:
   - file: book/06_scenarios
   - file: book/07_reproducibility
   - file: book/08_beyond
-  - file: book/10_region
-  - file: book/13_sensitivity
-  - file: book/14_actuators
-  - file: book/15_comparison
-  - file: book/16_repaired
-  - file: book/12_animation
-  - file: book/11_tables
-  - file: book/09_environment
+  - file: book/09_region
+  - file: book/10_sensitivity
+  - file: book/11_actuators
+  - file: book/12_comparison
+  - file: book/13_repaired
+  - file: book/14_animation
+  - file: book/15_tables
+  - file: book/16_environment
   - file: book/references

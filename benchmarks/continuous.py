@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from polarsmc import Case, Disturbance, Options, scenario, simulate
-from polarsmc.experiments import CONVERGED, random_postures
+from polarsmc.studies.experiments import CONVERGED, random_postures
 
 OUT = Path(__file__).resolve().parent / "continuous.json"
 

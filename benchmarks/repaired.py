@@ -1,6 +1,6 @@
 """The repaired controller (with the surfaces' |s_theta|, and with its smoothing h of width
 0.05, Repaired(smooth_width=0.05)) beside the paper's (kinematic and exact readings): the six
-scenarios (continuous, f = 0), the four region maps of polarsmc.regions (n = 16, 4
+scenarios (continuous, f = 0), the four region maps of polarsmc.studies.regions (n = 16, 4
 headings; continuous and 1 kHz sampled) with a refinement check on 200 random cells
 (continuous: rtol 1e-8, atol 1e-11; sampled: T / 2), and the bounded disturbances of
 Assumption 1 at the bound 0.5 on the six scenarios (continuous).  Writes
@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from polarsmc import Disturbance, Options, Repaired, scenarios, simulate
-from polarsmc.experiments import CONVERGED
-from polarsmc.regions import MAPS, map_verdict, region_map
+from polarsmc.studies.experiments import CONVERGED
+from polarsmc.studies.regions import MAPS, map_verdict, region_map
 
 LAWS = {"paper, kinematic": dict(derivative="kinematic"),
         "paper, exact": dict(derivative="exact"),

@@ -15,7 +15,7 @@ import sys as _sys
 def _is_cli_process() -> bool:
     """Whether this process is the command line (``python -m polarsmc`` or the
     ``polarsmc`` script): its imports (numba's, a few seconds cold) run before
-    :func:`polarsmc.cli.main` can handle a signal, so this module does it meanwhile."""
+    :func:`polarsmc.outputs.cli.main` can handle a signal, so this module does it meanwhile."""
     argv = getattr(_sys, "orig_argv", [])
     return (argv[1:3] == ["-m", "polarsmc"]
             or bool(_sys.argv) and _os.path.basename(_sys.argv[0]) == "polarsmc")
@@ -32,18 +32,18 @@ def _starting_up(status: int, what: str):
 if _is_cli_process():                   # cli.main installs its own handler later
     _signal.signal(_signal.SIGTERM, lambda *_: _starting_up(143, "terminated"))
 try:
-    from ._numba_cache import configure as _configure_cache
+    from .base.numba_cache import configure as _configure_cache
 
     CACHE_DIR = _configure_cache()      # before any compiled function is defined
 
-    from .case import Case
-    from .checks import Limits
-    from .params import Actuators, Disturbance, Gains, Options, ParameterError, \
+    from .model.case import Case
+    from .sim.arguments import Limits
+    from .sim.params import Actuators, Disturbance, Gains, Options, ParameterError, \
         Repaired, Switching
-    from .reference import Posture, Reference
-    from .scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
-    from .result import SimResult
-    from .simulate import simulate
+    from .model.reference import Posture, Reference
+    from .model.scenarios import Scenario, scenario, scenario5_toward_origin, scenarios
+    from .sim.result import SimResult
+    from .sim.simulate import simulate
 except KeyboardInterrupt:
     if not _is_cli_process():           # a library import: Ctrl-C is the caller's
         raise

@@ -1,9 +1,9 @@
-"""``python -m polarsmc``: the command line of :mod:`polarsmc.cli`."""
+"""``python -m polarsmc``: the command line of :mod:`polarsmc.outputs.cli`."""
 
 import sys
 
 try:
-    from .cli import main
+    from .outputs.cli import main
 except KeyboardInterrupt:          # interrupted while Python imports numba: nothing written
     sys.exit(130)
 

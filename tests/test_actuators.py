@@ -11,13 +11,13 @@ from hypothesis import strategies as st
 
 from polarsmc import (Actuators, Case, Disturbance, Options, ParameterError, Posture,
                       Reference, scenario, scenarios, simulate)
-from polarsmc.actuators import actuate, bounded_rate, input_from_torques, torques
-from polarsmc.cli import main
-from polarsmc.dynamics import Robot, wheel_torques
-from polarsmc.enums import Status
-from polarsmc.packing import kernel_options
-from polarsmc.params import CONTROLLERS
-from polarsmc.regions import map_cases
+from polarsmc.sim.actuators import actuate, bounded_rate, input_from_torques, torques
+from polarsmc.outputs.cli import main
+from polarsmc.model.dynamics import Robot, wheel_torques
+from polarsmc.base.enums import Status
+from polarsmc.sim.packing import kernel_options
+from polarsmc.sim.params import CONTROLLERS
+from polarsmc.studies.regions import map_cases
 
 NO_DIST = Disturbance(kind="none")
 #: A small robot: 1 m/s, 2 rad/s, 5 N m per wheel.
@@ -31,7 +31,7 @@ def _within(x, bound):
 
 def _applies(controller):
     """The six scenarios the controller applies to (Aicardi's: the fixed point only)."""
-    from polarsmc.baselines import applies
+    from polarsmc.laws.kanayama import applies
 
     return [c for c in scenarios() if applies(controller, c)]
 
@@ -80,7 +80,7 @@ def test_input_from_torques_inverts_the_computed_torque(v, omega, u1, u2):
 
 
 def test_compiled_torques_equal_the_matrix_form_of_dynamics():
-    from polarsmc.dynamics import computed_torque
+    from polarsmc.model.dynamics import computed_torque
 
     robot = Robot(m=12.0, I_c=0.7, r=0.08, b=0.3, d=0.1)
     opt = kernel_options(robot=robot)
@@ -158,7 +158,7 @@ def test_without_bounds_applied_equals_commanded_and_nothing_saturates(six):
 
 def test_torque_bound_is_the_clipped_computed_torque():
     """Per wheel, the applied input's torques (19) are the commanded ones clipped: checked
-    through the matrix form of :mod:`polarsmc.dynamics`, for a robot that is not the
+    through the matrix form of :mod:`polarsmc.model.dynamics`, for a robot that is not the
     default (the bound uses the robot passed in)."""
     robot = Robot(m=20.0, I_c=1.0, r=0.1, b=0.3, d=0.1)
     bound = 5.0

@@ -20,8 +20,9 @@ import pytest  # noqa: E402
 from numpydoc.docscrape import NumpyDocString  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from polarsmc import animation, scenario, scenarios, simulate  # noqa: E402
-from polarsmc.animation import animate, frame_indices, jshtml, write_gif  # noqa: E402
+from polarsmc.outputs import animation
+from polarsmc import scenario, scenarios, simulate  # noqa: E402
+from polarsmc.outputs.animation import animate, frame_indices, jshtml, write_gif  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -11,13 +11,13 @@ from hypothesis import strategies as st
 
 from polarsmc import (Case, Disturbance, Options, ParameterError, Posture, Reference,
                       scenario, scenarios, simulate)
-from polarsmc.aicardi import AICARDI_E_MIN, aicardi_errors, aicardi_law, sinc
-from polarsmc.baselines import aicardi_control, applies, dixon_control, velocity_loop
-from polarsmc.dixon import dixon_errors, dixon_law, dixon_radius, dixon_start, oscillator_rate
-from polarsmc.cli import main
-from polarsmc.experiments import CONVERGED
-from polarsmc.packing import kernel_options
-from polarsmc.params import CONTROLLERS, Aicardi, Dixon
+from polarsmc.laws.aicardi import AICARDI_E_MIN, aicardi_errors, aicardi_law, sinc
+from polarsmc.laws.kanayama import aicardi_control, applies, dixon_control, velocity_loop
+from polarsmc.laws.dixon import dixon_errors, dixon_law, dixon_radius, dixon_start, oscillator_rate
+from polarsmc.outputs.cli import main
+from polarsmc.studies.experiments import CONVERGED
+from polarsmc.sim.packing import kernel_options
+from polarsmc.sim.params import CONTROLLERS, Aicardi, Dixon
 
 NO_DIST = Disturbance(kind="none")
 SYSTEMS = ["sampled", "continuous"]

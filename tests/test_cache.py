@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import polarsmc
-from polarsmc import _numba_cache
+from polarsmc.base import numba_cache as _numba_cache
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN = "import polarsmc as P; print(P.simulate(P.scenario(1), duration=0.1).status)"
@@ -46,7 +46,7 @@ def test_read_only_install_runs_with_one_warning(tmp_path):
     blocker.write_text("")
     env = {"PYTHONPATH": str(site), "HOME": str(blocker), "XDG_CACHE_HOME": str(blocker / "x"),
            "PYTHONDONTWRITEBYTECODE": "1"}
-    r = _python("import polarsmc.cli as c; print(c._parser().prog)", env, tmp_path)
+    r = _python("import polarsmc.outputs.cli as c; print(c._parser().prog)", env, tmp_path)
     assert r.returncode == 0 and r.stdout.strip() == "polarsmc", r.stderr
     r = _python(RUN, env, tmp_path)
     assert r.returncode == 0, r.stderr
@@ -66,7 +66,7 @@ def warm_cache(tmp_path_factory):
 
 
 def _loop_files(target):
-    idx = next(target.rglob("loop.run_block-*.nbi"))
+    idx = next(target.rglob("sampled.run_block-*.nbi"))
     return idx, sorted(idx.parent.glob(idx.name.split(".py")[0] + ".py*.nbc"))
 
 

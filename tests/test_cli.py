@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from polarsmc.cli import main
+from polarsmc.outputs.cli import main
 
 
 def run_cli(args, capsys):
@@ -98,7 +98,7 @@ def test_reproduce_writes_csv_summary_and_figures(tmp_path, capsys):
                            + ["summary.csv", "manifest.json"])
     import pandas as pd
 
-    from polarsmc.files import sha256
+    from polarsmc.outputs.files import sha256
 
     summary = pd.read_csv(tmp_path / "summary.csv")
     assert summary["status"].tolist() == ["ok"] * 6
@@ -115,7 +115,7 @@ def test_a_bug_is_a_traceback_not_a_usage_error(monkeypatch, capsys):
     propagates, so a bug is not reported as the user's mistake."""
     import importlib
 
-    module = importlib.import_module("polarsmc.simulate")
+    module = importlib.import_module("polarsmc.sim.simulate")
 
     def broken(*args, **kwargs):
         raise ValueError("an internal bug")
@@ -147,7 +147,7 @@ def test_run_continuous_system_matches_api(capsys):
 def test_reproduce_animate_writes_the_scenario_as_a_gif_in_the_manifest(tmp_path, capsys):
     from PIL import Image
 
-    from polarsmc.files import sha256
+    from polarsmc.outputs.files import sha256
 
     code, out, err = run_cli(["reproduce", "--out", str(tmp_path), "--animate", "2"],
                              capsys)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from polarsmc import Case, Disturbance, Options, ParameterError, scenario, scenarios, simulate
-from polarsmc.experiments import CONVERGED, random_postures
+from polarsmc.studies.experiments import CONVERGED, random_postures
 
 NO_DIST = Disturbance(kind="none")
 CONT = Options(system="continuous")

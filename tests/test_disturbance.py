@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from polarsmc import Disturbance, Options, ParameterError, Gains, scenario, simulate
-from polarsmc import matrix_form
-from polarsmc.controllers import position_law
-from polarsmc.packing import kernel_options, law_gains
+from polarsmc.oracles import matrix_form
+from polarsmc.laws.sliding import position_law
+from polarsmc.sim.packing import kernel_options, law_gains
 
 DT = 1e-3
 

@@ -8,9 +8,11 @@ import pytest
 from numpydoc.docscrape import NumpyDocString
 
 import polarsmc
-from polarsmc import (actuators, aicardi, baselines, controllers, disturbance, dixon,
-                      dynamics, experiments, kinematics, metrics, packing, params, plant,
-                      plotting, reference, regions, surfaces)
+from polarsmc.sim import actuators, disturbance, metrics, packing, params, plant
+from polarsmc.laws import aicardi, dixon, kanayama, sliding, surfaces
+from polarsmc.model import dynamics, kinematics, reference
+from polarsmc.studies import experiments, regions
+from polarsmc.outputs import plotting
 
 
 def _py(obj):
@@ -23,12 +25,12 @@ PUBLIC_FUNCTIONS = [
     kinematics.wrap_angle, kinematics.cartesian_rates, kinematics.polar_rates,
     surfaces.switch, surfaces.switch_rate, surfaces.tracking_errors,
     surfaces.position_surface,
-    controllers.g_vector, controllers.position_control, controllers.heading_control,
-    controllers.next_mode, controllers.position_law, controllers.worst_disturbance,
+    sliding.g_vector, sliding.position_control, sliding.heading_control,
+    sliding.next_mode, sliding.position_law, sliding.worst_disturbance,
     reference.reference_accelerations, reference.reference_step,
-    baselines.robot_frame_errors, baselines.kanayama_control, baselines.velocity_loop,
-    baselines.dixon_control, baselines.aicardi_control, baselines.baseline_control,
-    baselines.applies, dixon.dixon_errors, dixon.dixon_radius, dixon.dixon_law,
+    kanayama.robot_frame_errors, kanayama.kanayama_control, kanayama.velocity_loop,
+    kanayama.dixon_control, kanayama.aicardi_control, kanayama.baseline_control,
+    kanayama.applies, dixon.dixon_errors, dixon.dixon_radius, dixon.dixon_law,
     dixon.oscillator_rate, dixon.oscillator_step, dixon.dixon_start, aicardi.aicardi_errors,
     aicardi.sinc, aicardi.aicardi_law,
     actuators.torques, actuators.input_from_torques, actuators.clamp, actuators.bounded_rate,
@@ -106,7 +108,7 @@ MODEL = {
     kinematics: ["cartesian_rates", "polar_rates", "M_matrix", "N_matrix"],
     surfaces: ["tracking_errors", "sliding_variable", "position_surface", "heading_surface"],
     reference: ["reference_rates", "reference_accelerations", "reference_step"],
-    controllers: ["position_control", "heading_control", "next_mode", "g_vector"],
+    sliding: ["position_control", "heading_control", "next_mode", "g_vector"],
     dynamics: ["H_matrix", "F_vector", "computed_torque", "torque_plant"],
 }
 

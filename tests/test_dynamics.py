@@ -3,7 +3,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from polarsmc import Disturbance, scenario, simulate
-from polarsmc.dynamics import (F_vector, H_matrix, Robot, computed_torque, torque_plant,
+from polarsmc.model.dynamics import (F_vector, H_matrix, Robot, computed_torque, torque_plant,
                                wheel_torques)
 
 num = st.floats(-10, 10, allow_nan=False)
@@ -47,7 +47,7 @@ def test_summary_peak_torque_is_that_of_the_computed_torque():
     import numpy as np
 
     from polarsmc import Disturbance, scenario, simulate
-    from polarsmc.dynamics import Robot, wheel_torques
+    from polarsmc.model.dynamics import Robot, wheel_torques
 
     for robot in (Robot(), Robot(m=3.0, I_c=0.1, r=0.1, b=0.2, d=0.02)):
         r = simulate(scenario(4, duration=3.0), record_interval=1e-3, robot=robot,

@@ -4,11 +4,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from polarsmc import Disturbance, Options, Switching, matrix_form, scenario, scenarios, \
-    simulate
-from polarsmc.experiments import (AT_POINT, CONVERGED, determinant_along,
-                                  follows_negative_speed, initial_posture_study,
-                                  random_postures, remark3_margin, sweep, verdict)
+from polarsmc import Disturbance, Options, Switching, scenario, scenarios, simulate
+from polarsmc.oracles import matrix_form
+from polarsmc.studies.experiments import (AT_POINT, CONVERGED, determinant_along,
+                                          follows_negative_speed, initial_posture_study,
+                                          random_postures, remark3_margin, sweep, verdict)
 
 NO_DIST = Disturbance(kind="none")
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from polarsmc import Limits, Options, ParameterError, scenario, simulate
-from polarsmc.cli import main
+from polarsmc.outputs.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 CLI = [sys.executable, "-m", "polarsmc"]
@@ -219,7 +219,7 @@ def test_interrupted_reproduce_is_all_or_nothing(sig, status, delay, tmp_path):
     assert manifest["seed"] == (0 if code == status else 5)
     if code == status:
         assert (out / "manifest.json").read_text() == manifest0
-    from polarsmc.files import sha256
+    from polarsmc.outputs.files import sha256
 
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted(list(manifest["files"]) + ["manifest.json"])

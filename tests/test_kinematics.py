@@ -3,7 +3,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from polarsmc.kinematics import (M_dot, M_matrix, N_dot, N_matrix, cartesian_rates,
+from polarsmc.model.kinematics import (M_dot, M_matrix, N_dot, N_matrix, cartesian_rates,
                                  cartesian_to_polar, polar_rates, polar_to_cartesian, wrap_angle)
 
 angles = st.floats(-20.0, 20.0, allow_nan=False)
@@ -85,7 +85,7 @@ def test_cartesian_to_polar_at_origin_uses_heading_or_previous():
 
 
 def test_reference_accelerations_match_finite_differences_of_the_rates():
-    from polarsmc.reference import Posture, closed_form, reference_accelerations, reference_rates
+    from polarsmc.model.reference import Posture, closed_form, reference_accelerations, reference_rates
 
     start = Posture(8.0, 0.4, 2.0)
     for v, w in ((5.0, 0.0), (-3.0, 0.6), (2.0, -0.3)):
@@ -105,7 +105,7 @@ def test_reference_accelerations_match_finite_differences_of_the_rates():
 @given(radii, angles, angles, speeds, speeds)
 def test_reference_velocities_are_constant_along_12(rho, phi, theta, v, w):
     """d/dt [M(q_r) q_r_dot] = Mdot q_r_dot + M q_r_ddot = z_r_dot = 0: the terms (20) subtracts."""
-    from polarsmc.reference import reference_accelerations, reference_rates
+    from polarsmc.model.reference import reference_accelerations, reference_rates
 
     qd = np.array(reference_rates(rho, phi, theta, v, w), dtype=float)
     qdd = np.array(reference_accelerations(rho, phi, theta, v, w), dtype=float)

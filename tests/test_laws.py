@@ -7,15 +7,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from polarsmc import Gains, Options, Repaired, Switching
-from polarsmc import matrix_form as mf
-from polarsmc.baselines import kanayama_control, robot_frame_errors
-from polarsmc.controllers import (determinant, g_vector, heading_control, next_mode,
+from polarsmc.oracles import matrix_form as mf
+from polarsmc.laws.kanayama import kanayama_control, robot_frame_errors
+from polarsmc.laws.sliding import (determinant, g_vector, heading_control, next_mode,
                                   position_control, row_sign)
-from polarsmc.enums import Mode, Signum
-from polarsmc.kinematics import polar_to_cartesian
-from polarsmc.packing import kernel_options, law_gains
-from polarsmc.params import Kanayama
-from polarsmc.surfaces import sgn, switch, switch_rate, tracking_errors
+from polarsmc.base.enums import Mode, Signum
+from polarsmc.model.kinematics import polar_to_cartesian
+from polarsmc.sim.packing import kernel_options, law_gains
+from polarsmc.sim.params import Kanayama
+from polarsmc.laws.surfaces import sgn, switch, switch_rate, tracking_errors
 
 G = Gains()
 LG = law_gains(G)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from polarsmc.plant import RK4, Tableau, explicit_rk, rk4_cartesian, rk4_polar
+from polarsmc.sim.plant import RK4, Tableau, explicit_rk, rk4_cartesian, rk4_polar
 
 
 def _integrate(step, y0, args, T, n):
@@ -76,7 +76,7 @@ def test_rk4_tableau_is_consistent():
 
 
 def test_dopri5_is_a_consistent_fifth_order_pair():
-    from polarsmc.plant import DOPRI5
+    from polarsmc.sim.plant import DOPRI5
 
     A, b, e, c = (np.array(x) for x in (DOPRI5.a, DOPRI5.b, DOPRI5.e, DOPRI5.c))
     np.testing.assert_allclose(A.sum(axis=1), c, atol=1e-15)
@@ -89,7 +89,7 @@ def test_dopri5_is_a_consistent_fifth_order_pair():
 
 def test_dopri5_step_order_and_error_estimate():
     """On y' = y the step error is O(h^6) and the estimate O(h^5): it sees the error."""
-    from polarsmc.plant import DOPRI5, embedded_rk
+    from polarsmc.sim.plant import DOPRI5, embedded_rk
 
     step = embedded_rk(_exp_rhs, DOPRI5)
     errs, ests = [], []

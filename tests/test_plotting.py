@@ -16,11 +16,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from numpydoc.docscrape import NumpyDocString  # noqa: E402
 
-from polarsmc import plotting, scenario, simulate  # noqa: E402
-from polarsmc.dynamics import Robot, wheel_torques  # noqa: E402
-from polarsmc.enums import Mode  # noqa: E402
-from polarsmc.layout import SIGNALS  # noqa: E402
-from polarsmc.plotting import (errors_plot, modes_plot, scenario_figure,  # noqa: E402
+from polarsmc.outputs import plotting
+from polarsmc import scenario, simulate  # noqa: E402
+from polarsmc.model.dynamics import Robot, wheel_torques  # noqa: E402
+from polarsmc.base.enums import Mode  # noqa: E402
+from polarsmc.sim.layout import SIGNALS  # noqa: E402
+from polarsmc.outputs.plotting import (errors_plot, modes_plot, scenario_figure,  # noqa: E402
                                torques_plot, transient_window, unwrapped,
                                velocities_plot, xy_plot)
 
@@ -206,7 +207,7 @@ def test_every_plotting_function_documents_its_arguments(func):
 def test_sensitivity_plot_writes_each_cell_and_marks_the_paper_and_the_short_cells():
     import pandas as pd
 
-    from polarsmc.plotting import sensitivity_plot
+    from polarsmc.outputs.plotting import sensitivity_plot
 
     idx = pd.MultiIndex.from_product([[1.0, 2.0], [0.1, 0.2, 0.3]], names=["q", "p"])
     frame = pd.DataFrame({"converged": [6, 6, 6, 6, 5, 6], "runs": 6,

@@ -6,7 +6,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from polarsmc.reference import reference_step
+from polarsmc.model.reference import reference_step
 
 def _exact(x, y, th, v, w, h):
     """The arc (or segment) as (12) integrates it, in enough digits that

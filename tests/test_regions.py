@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 
 from polarsmc import Options, scenario, simulate
-from polarsmc.experiments import parallel_summary, random_postures
-from polarsmc.regions import MAPS, map_cases, map_verdict, region_map
+from polarsmc.studies.experiments import parallel_summary, random_postures
+from polarsmc.studies.regions import MAPS, map_cases, map_verdict, region_map
 
 from polarsmc import Case
 
@@ -68,7 +68,7 @@ def test_region_map_kinds_and_verdict():
 def test_map_failure_kinds_are_told_apart():
     """A failed run keeps its own status as its kind; a finished run outside the
     tolerance is 'not settled', not lumped with the others."""
-    from polarsmc.experiments import CONVERGED
+    from polarsmc.studies.experiments import CONVERGED
 
     t = region_map("point", n=3, headings=2, options=Options(derivative="exact"))
     failed = t["status"] != "ok"
@@ -83,7 +83,7 @@ def test_map_failure_kinds_are_told_apart():
 def test_cli_sweep_writes_the_map_it_prints(tmp_path, capsys):
     import json
 
-    from polarsmc.cli import main
+    from polarsmc.outputs.cli import main
 
     out = tmp_path / "m.parquet"
     code = main(["sweep", "--map", "point", "--grid", "3", "--headings", "2", "--out",
@@ -123,7 +123,7 @@ def test_a_local_dask_cluster_gives_the_same_table(cases):
 
 
 def test_cli_reports_an_unreachable_scheduler(tmp_path, capsys):
-    from polarsmc.cli import main
+    from polarsmc.outputs.cli import main
 
     code = main(["sweep", "--map", "point", "--grid", "2", "--out", str(tmp_path / "m.csv"),
                  "--scheduler", "tcp://127.0.0.1:9"])

@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 
 from polarsmc import Case, Disturbance, Gains, Options, ParameterError, Repaired, scenario, \
     scenarios, simulate
-from polarsmc.controllers import determinant, g_vector
-from polarsmc.enums import Mode
-from polarsmc.experiments import determinant_along, random_postures
-from polarsmc.packing import kernel_options, law_gains
-from polarsmc.params import REPAIRED_K0_MAX
-from polarsmc.repair import domination_determinant, reaching_residual
+from polarsmc.laws.sliding import determinant, g_vector
+from polarsmc.base.enums import Mode
+from polarsmc.studies.experiments import determinant_along, random_postures
+from polarsmc.sim.packing import kernel_options, law_gains
+from polarsmc.sim.params import REPAIRED_K0_MAX
+from polarsmc.studies.repair import domination_determinant, reaching_residual
 
 #: the repaired law with the surfaces' |s_theta| (no smoothing)
 REPAIRED = Options(controller="repaired", system="continuous",
@@ -176,7 +176,7 @@ def _assert_reaching_law(options, kind, *, bound_negative):
 
 
 def test_the_repaired_law_gives_the_reaching_law_26_symbolically():
-    from polarsmc.symbolic import check_position_law
+    from polarsmc.oracles.symbolic import check_position_law
 
     worst = check_position_law(n=40, seed=5, controller="repaired")
     for kind, err in worst.items():
@@ -188,7 +188,7 @@ def test_the_input_matrix_and_its_determinant_symbolically(kind):
     """d(ds/dt)/du = I + k0 sgn(s_theta) g e_2^T = -d(ds/dt)/df, det = 1 + k0 sgn g2."""
     import sympy as sp
 
-    from polarsmc.symbolic import input_matrix
+    from polarsmc.oracles.symbolic import input_matrix
 
     m = input_matrix(kind)
     assert sp.simplify(m["A"] - m["expected"]) == sp.zeros(2, 2)
@@ -199,13 +199,13 @@ def test_the_input_matrix_and_its_determinant_symbolically(kind):
 
 
 def test_g2_is_at_most_sqrt2_symbolically():
-    from polarsmc.symbolic import determinant_bound
+    from polarsmc.oracles.symbolic import determinant_bound
 
     assert determinant_bound()["residuals"] == [0, 0]
 
 
 def test_the_obstruction_symbolically():
-    from polarsmc.symbolic import domination_obstruction
+    from polarsmc.oracles.symbolic import domination_obstruction
 
     ob = domination_obstruction()
     assert ob["residual"] == 0
@@ -219,7 +219,7 @@ def test_on_the_surface_29_is_the_stated_form(kind, sign):
     uses; and the wrong sign of the s_theta term is not accepted."""
     import sympy as sp
 
-    from polarsmc.symbolic import sliding_rates
+    from polarsmc.oracles.symbolic import sliding_rates
 
     out = sliding_rates(kind)
     assert out["residuals"] == [0, 0]
@@ -263,7 +263,7 @@ def test_a_smooth_width_that_is_not_positive_and_finite_is_refused(width):
 @settings(max_examples=300, deadline=None)
 @given(x=st.floats(-1, 1), width=st.floats(1e-3, 0.5))
 def test_abs_smooth_is_abs_outside_its_band_and_c1_with_slope_at_most_one(x, width):
-    from polarsmc.surfaces import abs_smooth
+    from polarsmc.laws.surfaces import abs_smooth
 
     h, dh = abs_smooth(x, width)
     assert abs(dh) <= 1.0
@@ -287,7 +287,7 @@ def test_the_smoothed_determinant_keeps_the_bound(alpha, sig_rho, sig_phi, s_the
 
 
 def test_the_smoothed_law_gives_the_reaching_law_symbolically_inside_its_band():
-    from polarsmc.symbolic import check_position_law
+    from polarsmc.oracles.symbolic import check_position_law
 
     worst = check_position_law(n=40, seed=5, controller="repaired", smooth_width=0.1)
     for kind, err in worst.items():
@@ -296,7 +296,7 @@ def test_the_smoothed_law_gives_the_reaching_law_symbolically_inside_its_band():
 
 def test_the_smoothed_law_misses_the_unsmoothed_derivation_in_its_band():
     """The foil: the law built with h is not the law of |s_theta| inside the band."""
-    from polarsmc.controllers import position_control
+    from polarsmc.laws.sliding import position_control
 
     qc, zc, qr, zr = (10.0, 0.3, 0.1), (1.0, 0.0), (20.0, 0.5, 0.2), (5.0, 0.0)
     zc = (1.0, zr[1] - Gains().k3 * (qc[2] - qr[2]) + 0.01)   # s_theta = 0.01

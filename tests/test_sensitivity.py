@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from polarsmc import Disturbance, Gains, Options, scenarios, simulate
-from polarsmc.sensitivity import (PARAMETERS, chattering_index, sensitivity_map,
+from polarsmc.studies.sensitivity import (PARAMETERS, chattering_index, sensitivity_map,
                                   with_parameters)
 
 

@@ -111,7 +111,7 @@ def test_reference_stops_inside_rho_eps():
 
 
 def test_reference_matches_closed_form():
-    from polarsmc.reference import closed_form
+    from polarsmc.model.reference import closed_form
 
     s = scenario(4)
     r = simulate(s, duration=10.0, disturbance=NO_DIST, record_interval=0.1)
@@ -171,7 +171,7 @@ def test_six_scenarios_converge_across_seeds():
 
 
 def test_scenario4_velocity_follows_negative_reference(six):
-    from polarsmc.experiments import SCENARIO4_SPEED, follows_negative_speed
+    from polarsmc.studies.experiments import SCENARIO4_SPEED, follows_negative_speed
 
     ev = follows_negative_speed(six, 3)
     assert ev["holds"]
@@ -276,7 +276,7 @@ def test_summary_only_result_refuses_to_frame_clearly():
 
 
 def test_signal_columns_come_from_one_list_of_names():
-    from polarsmc.layout import SIGNAL, SIGNALS
+    from polarsmc.sim.layout import SIGNAL, SIGNALS
 
     r = simulate(scenario(3), duration=0.5, record_interval=0.1, disturbance=NO_DIST)
     assert r.names == SIGNALS == SIGNAL.names

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from polarsmc import Gains
-from polarsmc.symbolic import check_position_law, surface_rate
+from polarsmc.oracles.symbolic import check_position_law, surface_rate
 
 
 def test_laws_20_and_33_give_the_reaching_law_26_symbolically():
@@ -19,10 +19,10 @@ def test_the_symbolic_check_can_fail():
 
     symbols, s, s_dot, _ = surface_rate("M")
     f_sdot = sp.lambdify(symbols, s_dot)
-    from polarsmc.controllers import position_control
-    from polarsmc.enums import Mode
-    from polarsmc.packing import kernel_options, law_gains
-    from polarsmc.params import Options
+    from polarsmc.laws.sliding import position_control
+    from polarsmc.base.enums import Mode
+    from polarsmc.sim.packing import kernel_options, law_gains
+    from polarsmc.sim.params import Options
 
     qc, zc, qr, zr = (10.0, 0.3, 0.1), (1.0, 0.2), (20.0, 0.5, 0.2), (5.0, 0.0)
     wrong = law_gains(Gains(q1=12.0))             # the law built with another Q

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from polarsmc import Disturbance, Gains, Options, scenario, simulate
-from polarsmc.matrix_form import g_vector
-from polarsmc.enums import Signum
-from polarsmc.surfaces import switch as _switch
+from polarsmc.oracles.matrix_form import g_vector
+from polarsmc.base.enums import Signum
+from polarsmc.laws.surfaces import switch as _switch
 
 switch = np.vectorize(lambda x, name, width: _switch(x, Signum.from_name(name), width))
 

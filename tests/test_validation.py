@@ -8,7 +8,7 @@ import pytest
 
 from polarsmc import (Case, Disturbance, Gains, Options, Posture, Reference, Switching, scenario,
                       simulate)
-from polarsmc.dynamics import Robot
+from polarsmc.model.dynamics import Robot
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -101,7 +101,7 @@ def test_simulate_rejects_invalid():
 
 
 def test_baseline_and_model_error_options_validated():
-    from polarsmc.params import Kanayama
+    from polarsmc.sim.params import Kanayama
 
     with pytest.raises(ValueError, match=r"controller must be one of"):
         Options(controller="pid")
@@ -116,10 +116,10 @@ def test_baseline_and_model_error_options_validated():
 
 
 # --- parameter hardening ("API defects") -------------------------------------------------------
-# The tests below need only polarsmc.params and polarsmc.dynamics.
+# The tests below need only polarsmc.sim.params and polarsmc.model.dynamics.
 
-from polarsmc import dynamics as D  # noqa: E402
-from polarsmc import params as P  # noqa: E402
+from polarsmc.model import dynamics as D  # noqa: E402
+from polarsmc.sim import params as P  # noqa: E402
 
 NOT_NUMBERS = ["2", "2.5", b"2", "nan", True, False, np.True_, np.False_, None, [1.0], (1.0,),
                np.array([1.0]), 1 + 0j, 10**400]
@@ -147,7 +147,7 @@ def _ids(value):
 
 def test_parameter_error_is_a_value_error_and_exported():
     assert issubclass(P.ParameterError, ValueError) and P.ParameterError is not ValueError
-    assert P.ParameterError.__module__ == "polarsmc.params"
+    assert P.ParameterError.__module__ == "polarsmc"   # as it is imported
     assert "ParameterError" in P.__all__
     with pytest.raises(P.ParameterError) as info:
         P.Gains(k1=0.0)

@@ -8,7 +8,7 @@ same results as the HTML; on a clean tree it executes the notebooks itself), ser
 loopback and prints it with Debian's headless Chromium through Playwright, after checking
 what ``tests/test_browser.py`` checks of a page: no request leaves loopback, none fails,
 MathJax typeset every formula without an error, every image loaded.  Animations print as
-their last frame.  The PDF is written whole or not at all (``polarsmc.files.atomic_file``)
+their last frame.  The PDF is written whole or not at all (``polarsmc.outputs.files.atomic_file``)
 to ``_build/pdf/polarsmc.pdf``.
 
 Not a Sphinx extension: it sits in ``book/_ext`` with the book's other build tooling and
@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 from urllib.parse import urlparse
 
-from polarsmc.files import atomic_file
+from polarsmc.outputs.files import atomic_file
 
 ROOT = Path(__file__).resolve().parents[2]
 FOOTER = ('<div style="width:100%;font-size:8px;text-align:center;color:#555">'

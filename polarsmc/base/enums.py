@@ -1,0 +1,103 @@
+"""Integer codes for every discrete choice and outcome, shared by Python and compiled code.
+
+numba compiles :class:`enum.IntEnum` members to plain integers, so the kernel compares
+``mode == Mode.HEADING`` rather than a magic number, and a result's integer columns decode
+with the same names.
+
+Examples
+--------
+>>> Mode(2).label
+'heading'
+>>> Status.DIVERGED.label
+'diverged'
+>>> Derivative.from_name("exact") is Derivative.EXACT
+True
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System"]
+
+
+class _Named(IntEnum):
+    """An IntEnum whose lower-case name is the word the Python API uses."""
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        return tuple(m.label for m in cls)
+
+    @classmethod
+    def from_name(cls, name: str):
+        return cls[name.upper()]
+
+
+class Mode(_Named):
+    """Table I's rows, and the baseline that bypasses the supervisor."""
+
+    POSITION = 0    #: position controller (17)/(20), v_r >= 0
+    REVERSE = 1     #: position controller (32)/(33), v_r < 0 (the N-surface)
+    HEADING = 2     #: heading-direction controller (34)/(35)
+    BASELINE = 3    #: a comparison controller; no supervisor
+
+    @property
+    def label(self) -> str:
+        return _MODE_LABELS[self]
+
+
+_MODE_LABELS = {0: "position (v_r >= 0)", 1: "position (v_r < 0)", 2: "heading",
+                3: "baseline"}
+
+
+class Status(_Named):
+    """How a run ended."""
+
+    OK = 0          #: reached the horizon with finite, bounded state and input
+    DIVERGED = 1    #: state or input non-finite or beyond ``Options.diverge_bound``
+    SINGULAR = 2    #: the exact reading's determinant fell below ``Options.det_tol``
+    STALLED = 3     #: the continuous system's step collapsed (floor or budget)
+
+
+class Signum(_Named):
+    """What replaces sgn(x) in the surfaces and laws."""
+
+    SAT = 0         #: sat(x / boundary_layer), Section IV
+    SIGN = 1        #: the signum of the theory
+
+
+class Derivative(_Named):
+    """Reading of the implicit d/dt |s_theta| in (20), (33)."""
+
+    KINEMATIC = 0   #: along the kinematics only (drops omega_e_dot)
+    EXACT = 1       #: keeps omega_c_dot = u2 - f2 and solves for u
+    BACKWARD = 2    #: a backward difference of |s_theta| over one control period
+
+
+class Origin(_Named):
+    """Reading of Section IV's rule "all rates zero for rho_c, rho_r < rho_eps"."""
+
+    CARTESIAN = 0   #: never hold the robot
+    FREEZE = 1      #: integrate (11), rates zero while rho_c < rho_eps
+    JOINT = 2       #: hold only while robot and stopped reference are both inside
+
+
+class Controller(_Named):
+    """Which controller drives the plant."""
+
+    CHWA = 0        #: Table I's three sliding-mode controllers
+    KANAYAMA = 1    #: Kanayama et al.'s tracking law (:mod:`polarsmc.laws.kanayama`)
+    DIXON = 2       #: Dixon et al.'s unified tracking and regulation controller
+    AICARDI = 3     #: Aicardi et al.'s polar posture stabiliser
+    REPAIRED = 4    #: Table I with k0 < 1/sqrt(2) and the exact reading (a repair)
+
+
+class System(_Named):
+    """Which closed loop is simulated."""
+
+    SAMPLED = 0     #: the law sampled every dt with a zero-order hold
+    CONTINUOUS = 1  #: the law at every instant, adaptive Dormand-Prince 5(4)

@@ -1,0 +1,160 @@
+"""Torque-level model (8)/(18) of a differential-drive robot and the computed torque (19).
+
+The robot: mass ``m``, inertia ``I_c`` about its centre of mass, which lies a distance ``d``
+ahead of the wheel-axle midpoint, wheels of radius ``r`` at ``+-b`` from it.  Reducing the
+Euler-Lagrange equations (1) with the rolling constraint (9) by ``S(q)`` (4) gives (8),
+``H(q) z_dot + F(q, z) = tau`` with ``tau = (tau_l, tau_r)`` and
+
+    H = (r / 2) [[m, -I0 / b], [m, I0 / b]],          I0 = I_c + m d**2
+    F = (r / 2) [[-m d w**2 - m d v w / b], [-m d w**2 + m d v w / b]],
+
+the structure of :cite:t:`fierro1997`'s model (the book derives it with sympy).  The
+numbers in :class:`Robot` are our choice, of the size of a laboratory robot; the paper
+gives none, and with (19) the closed loop does not depend on them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..base.validation import _coerce, check_nonnegative, check_positive
+
+__all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_plant", "wheel_torques"]
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Physical parameters of the differential-drive robot (SI units).
+
+    Each field is checked on construction; a bad value raises
+    :class:`polarsmc.sim.params.ParameterError` (a :class:`ValueError`) naming it.
+
+    Parameters
+    ----------
+    m : float
+        Mass (kg, > 0).
+    I_c : float
+        Yaw inertia about the centre of mass (kg m^2, > 0).
+    r : float
+        Wheel radius (m, > 0).
+    b : float
+        Half the axle length: the wheels are at ``+-b`` from the axle midpoint (m, > 0).
+    d : float
+        Distance of the centre of mass ahead of the axle midpoint (m, >= 0).
+
+    Examples
+    --------
+    >>> Robot().I0
+    0.525
+    >>> Robot(m=0.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: m must be > 0, got 0.0
+    """
+
+    m: float = 10.0      # mass, kg
+    I_c: float = 0.5     # yaw inertia about the centre of mass, kg m^2
+    r: float = 0.05      # wheel radius, m
+    b: float = 0.25      # half the axle length, m
+    d: float = 0.05      # centre of mass ahead of the axle midpoint, m
+
+    def __post_init__(self):
+        _coerce(self, {"m": check_positive, "I_c": check_positive, "r": check_positive,
+                       "b": check_positive, "d": check_nonnegative})
+
+    @property
+    def I0(self) -> float:
+        """Yaw inertia about the axle midpoint, ``I_c + m d^2``."""
+        return self.I_c + self.m * self.d**2
+
+
+def H_matrix(robot: Robot) -> np.ndarray:
+    """``H(q)`` of (8); for this robot it does not depend on ``q``."""
+    r, m, b, I0 = robot.r, robot.m, robot.b, robot.I0
+    return 0.5 * r * np.array([[m, -I0 / b], [m, I0 / b]])
+
+
+def F_vector(z, robot: Robot) -> np.ndarray:
+    """``F(q, z)`` of (8): the Coriolis and centripetal terms, ``z = (v, omega)``."""
+    v, w = z
+    r, m, b, d = robot.r, robot.m, robot.b, robot.d
+    return 0.5 * r * np.array([-m * d * w**2 - m * d * v * w / b,
+                               -m * d * w**2 + m * d * v * w / b])
+
+
+def computed_torque(z, zr_dot, u, robot: Robot) -> np.ndarray:
+    """Computed-torque law (19): ``tau = H z_r_dot + F(q, z) + H u``.
+
+    Parameters
+    ----------
+    z : array_like
+        Velocities ``(v, omega)``.
+    zr_dot : array_like
+        Reference accelerations.
+    u : array_like
+        Velocity-level input of (22).
+    robot : Robot
+        Physical parameters.
+
+    Returns
+    -------
+    ndarray
+        Wheel torques ``(tau_l, tau_r)`` (N m).
+    """
+    H = H_matrix(robot)
+    return H @ np.asarray(zr_dot, float) + F_vector(z, robot) + H @ np.asarray(u, float)
+
+
+def torque_plant(z, tau, f, robot: Robot) -> np.ndarray:
+    """``z_dot`` of the disturbed dynamics (18), ``H z_dot + F + tau_d = tau``, ``tau_d = H f``.
+
+    Parameters
+    ----------
+    z : array_like
+        Velocities ``(v, omega)``.
+    tau : array_like
+        Wheel torques (N m).
+    f : array_like
+        Disturbance of Assumption 1 (an acceleration, since ``tau_d = H f``).
+    robot : Robot
+        Physical parameters.
+
+    Returns
+    -------
+    ndarray
+        ``(v_dot, omega_dot)``.
+    """
+    H = H_matrix(robot)
+    return np.linalg.solve(H, np.asarray(tau, float) - F_vector(z, robot) - H @ np.asarray(f, float))
+
+
+def wheel_torques(result, run: int = 0, robot: Robot | None = None) -> np.ndarray:
+    """Wheel torques ``(tau_l, tau_r)`` that (19) computes for the *commanded* input.
+
+    The reference velocities are piecewise constant, so ``z_r_dot = 0`` between their
+    breaks.  Without actuator bounds these are the torques applied; with
+    :class:`~polarsmc.sim.params.Actuators` the applied ones are the records ``tau_left``
+    and ``tau_right``.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded result.
+    run : int
+        Which run.
+    robot : Robot, optional
+        Physical parameters; default :class:`Robot`.
+
+    Returns
+    -------
+    ndarray, shape (n_time, 2)
+        Torques (N m).
+    """
+    robot = Robot() if robot is None else robot
+    H = H_matrix(robot)
+    v, w = result["v"][run], result["omega"][run]
+    u = np.stack([result["u1"][run], result["u2"][run]], axis=-1)
+    F = np.stack([F_vector((a, b), robot) for a, b in zip(v, w)]) if v.size else np.zeros((0, 2))
+    return u @ H.T + F

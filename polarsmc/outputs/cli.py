@@ -1,0 +1,490 @@
+"""Command line: ``polarsmc run``, ``polarsmc sweep`` and ``polarsmc reproduce`` (also
+``python -m polarsmc``).
+
+A thin layer: it parses and explains, the package validates.  Bad input exits with status 2
+and one line on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import signal
+import sys
+from pathlib import Path
+
+from ..sim.params import CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, ParameterError, Repaired
+
+__all__ = ["main"]
+
+
+class UsageError(Exception):
+    """Bad command-line input; reported as one line, exit status 2."""
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived; unwinds like KeyboardInterrupt so that temporary files go."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage block
+        raise UsageError(message)
+
+
+#: A number as a person types it: ASCII digits, no underscores, no "inf" or "nan".
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", re.ASCII)
+
+
+def _float(text: str, what: str) -> float:
+    if text.strip().lower().lstrip("+-") in ("nan", "inf", "infinity"):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}")
+    if not _NUMBER.fullmatch(text.strip()):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text[:40]!r}")
+    x = float(text)
+    if not math.isfinite(x):             # 1e999
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}")
+    return x
+
+
+def _triple(text: str):
+    parts = text.split(",")
+    if len(parts) != 3:
+        raise argparse.ArgumentTypeError(f"expected RHO,PHI,THETA, got {text[:40]!r}")
+    return tuple(_float(p, "three numbers RHO,PHI,THETA") for p in parts)
+
+
+def _number(text: str):
+    return _float(text, "a number")
+
+
+def _width_or_none(text: str):
+    return None if text.lower() == "none" else _number(text)
+
+
+def _scenario_arg(text: str):
+    if text == "all":
+        return "all"
+    if text in {"1", "2", "3", "4", "5", "6"}:
+        return int(text)
+    raise argparse.ArgumentTypeError(f"scenario must be 1-6 or 'all', got {text[:40]!r}")
+
+
+def _seed(text: str):
+    if not re.fullmatch(r"\d+", text, re.ASCII):
+        raise argparse.ArgumentTypeError(f"seed must be an integer >= 0, got {text[:40]!r}")
+    return int(text)
+
+
+def _count(text: str):
+    if not re.fullmatch(r"\d+", text, re.ASCII) or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text[:40]!r}")
+    return int(text)
+
+
+def _join_negative_triples(argv):
+    """``--reference -5,0,1`` would read -5,0,1 as a flag: join it to its option."""
+    out = list(argv)
+    for i in range(len(out) - 1):
+        if out[i] in ("--reference", "--robot") and re.fullmatch(r"-[\d.][^ ]*", out[i + 1]):
+            out[i:i + 2] = [f"{out[i]}={out[i + 1]}", ""]
+    return [a for a in out if a != ""]
+
+
+#: The actuator options of ``run`` and ``sweep``: flag, Actuators field, help.
+_ACTUATOR_FLAGS = (("--speed-limit", "speed", "bound on |v_c| (m/s); none by default"),
+                   ("--turn-limit", "turn_rate", "bound on |omega_c| (rad/s)"),
+                   ("--accel-limit", "wheel_acceleration",
+                    "bound on each wheel's angular acceleration (rad/s^2)"),
+                   ("--torque-limit", "torque", "bound on each wheel's torque (N m)"))
+
+
+def _add_repaired_flags(parser) -> None:
+    parser.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
+                        help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
+    parser.add_argument("--repaired-smooth-width", type=_width_or_none,
+                        default=Repaired.smooth_width,
+                        help="width of the smoothed |s_theta| of --controller repaired, or "
+                             f"'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
+
+
+def _add_actuator_flags(parser) -> None:
+    for flag, _, text in _ACTUATOR_FLAGS:
+        parser.add_argument(flag, type=_number, default=None, help=text)
+
+
+def _actuators(args):
+    """The Actuators of the parsed flags (validated by the package: a bound must be > 0)."""
+    from ..sim.params import Actuators
+
+    bounds = {name: getattr(args, flag[2:].replace("-", "_"))
+              for flag, name, _ in _ACTUATOR_FLAGS}
+    try:
+        return Actuators(**bounds)
+    except ParameterError as exc:
+        flag = next(f for f, name, _ in _ACTUATOR_FLAGS if str(exc).startswith(name))
+        raise UsageError(f"{flag}: {exc}") from None
+
+
+def _parser() -> _Parser:
+    p = _Parser(prog="polarsmc", description="Chwa (2004) sliding-mode tracking, reproduced.")
+    p.add_argument("--version", action="version", version=f"polarsmc {_version()}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="simulate a scenario of Table II or a custom case")
+    run.add_argument("--scenario", type=_scenario_arg, help="1-6 or 'all'")
+    run.add_argument("--vr", type=_number, help="reference linear velocity v_r (m/s)")
+    run.add_argument("--wr", type=_number, help="reference angular velocity omega_r (rad/s)")
+    run.add_argument("--reference", type=_triple, help="reference posture RHO,PHI,THETA")
+    run.add_argument("--robot", type=_triple, help="robot posture RHO,PHI,THETA")
+    run.add_argument("--duration", type=_number, default=None, help="horizon in s (default 30)")
+    run.add_argument("--dt", type=_number, default=1e-3, help="control period in s (1e-3)")
+    run.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
+    run.add_argument("--no-disturbance", action="store_true", help="f = 0")
+    run.add_argument("--disturbance", choices=DISTURBANCE_KINDS, default="gaussian",
+                     help="kind of f (Section IV's gaussian); bounded kinds at 0.5")
+    run.add_argument("--derivative", choices=DERIVATIVES, default="kinematic",
+                     help="reading of d/dt|s_theta| in (20)/(33)")
+    run.add_argument("--k0", type=_number, default=1.1, help="k0 > 1 (1.1)")
+    run.add_argument("--controller", choices=CONTROLLERS, default="chwa",
+                     help="the paper's (chwa, default), the repaired one (k0 < 1/sqrt 2, "
+                          "exact reading) or a comparison controller; with "
+                          "--scenario all, the scenarios it applies to (aicardi: 2)")
+    _add_repaired_flags(run)
+    run.add_argument("--system", choices=("sampled", "continuous"), default="sampled",
+                     help="the law sampled every dt (default), or evaluated at every "
+                          "instant and integrated adaptively")
+    run.add_argument("--rtol", type=_number, default=1e-6,
+                     help="relative tolerance of the continuous system (1e-6)")
+    run.add_argument("--csv", type=Path, help="write the time series to this CSV file")
+    run.add_argument("--json", action="store_true", help="print one JSON object per run")
+    run.add_argument("--no-limits", action="store_true",
+                     help="lift the bounds on steps and memory checked before running")
+    _add_actuator_flags(run)
+    sw = sub.add_parser("sweep", help="a region-of-attraction map: one summary row per run")
+    sw.add_argument("--map", required=True, choices=("line", "far-line", "circle", "point"),
+                    help="which reference (see polarsmc.studies.regions.MAPS)")
+    sw.add_argument("--grid", type=_count, default=50, help="grid points per side (50)")
+    sw.add_argument("--headings", type=_count, default=4, help="initial headings (4)")
+    sw.add_argument("--system", choices=("sampled", "continuous"), default="continuous")
+    sw.add_argument("--derivative", choices=DERIVATIVES, default="kinematic")
+    sw.add_argument("--controller", choices=CONTROLLERS, default="chwa",
+                    help="the paper's (chwa, default), the repaired one or a comparison "
+                         "controller (aicardi: the point map only)")
+    _add_repaired_flags(sw)
+    sw.add_argument("--dt", type=_number, default=1e-3, help="control period (s)")
+    sw.add_argument("--rtol", type=_number, default=1e-6, help="continuous system (1e-6)")
+    sw.add_argument("--early-exit", type=_number, default=None,
+                    help="stop a run once settled this long (s); off by default")
+    sw.add_argument("--out", type=Path, required=True,
+                    help="the table: .parquet (pyarrow) or .csv")
+    sw.add_argument("--workers", type=_count, default=1,
+                    help="processes on this machine (default: this process)")
+    sw.add_argument("--scheduler", default=None,
+                    help="address of a running dask scheduler, e.g. tcp://10.0.0.5:8786")
+    sw.add_argument("--chunk", type=_count, default=1000, help="runs per task (1000)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_actuator_flags(sw)
+    rep = sub.add_parser("reproduce", help="the six scenarios as CSV, a summary and figures")
+    rep.add_argument("--out", type=Path, required=True, help="output directory")
+    rep.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
+    rep.add_argument("--animate", type=int, nargs="?", const=4, default=None,
+                     choices=range(1, 7), metavar="N",
+                     help="also write scenario N (default 4) as an animated GIF, "
+                          "scenario_N.gif")
+    return p
+
+
+def _cases(args):
+    from ..laws.kanayama import applies
+    from ..model.reference import Posture, Reference
+    from ..model.scenarios import scenario, scenarios
+    from ..model.case import Case
+
+    custom = [args.vr, args.wr, args.reference, args.robot]
+    if args.scenario is not None:
+        if any(x is not None for x in custom):
+            raise UsageError("give either --scenario or --vr/--wr/--reference/--robot, not both")
+        if args.scenario == "all":
+            return [c for c in scenarios() if applies(args.controller, c)]
+        return [scenario(args.scenario)]
+    if any(x is None for x in custom):
+        raise UsageError("give --scenario N, or all of --vr, --wr, --reference and --robot")
+    ref = Reference.constant(Posture(*args.reference), args.vr, args.wr)
+    return [Case(reference=ref, robot=Posture(*args.robot), label="custom")]
+
+
+def _record(row, number):
+    keys = ("status", "position_error", "heading_error", "final_v", "final_omega",
+            "mode_switches", "settling_time", "t_end")
+    out = {"scenario": number}
+    for k in keys:
+        v = row[k]
+        out[k] = None if isinstance(v, float) and not math.isfinite(v) else v
+    return out
+
+
+def _fmt(x) -> str:
+    return "nan" if x is None else f"{x:.4g}"
+
+
+def _record_interval(dt: float, duration: float) -> float:
+    """10 ms, or the nearest whole number of control periods, within the horizon."""
+    n_steps = max(1, round(duration / dt))
+    return dt * max(1, min(round(0.01 / dt), n_steps))
+
+
+def _writable_dir(path: Path) -> None:
+    """Refuse early, creating nothing, if ``path``'s directory cannot take a new file."""
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"cannot write {path}: no such directory {parent}")
+    if path.is_dir():
+        raise UsageError(f"cannot write {path}: it is a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {path}: permission denied")
+
+
+def _run(args) -> int:
+    from ..sim.arguments import Limits
+    from .files import atomic_file
+    from ..sim.params import Disturbance, Gains, Options, Repaired
+    from ..sim.simulate import simulate
+
+    cases = _cases(args)
+    options = Options(dt=args.dt, derivative=args.derivative, system=args.system,
+                      rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
+                      repaired=Repaired(k0=args.repaired_k0,
+                                        smooth_width=args.repaired_smooth_width))
+    dist = Disturbance(kind="none" if args.no_disturbance else args.disturbance)
+    duration = args.duration if args.duration is not None else cases[0].duration
+    if args.csv is not None:
+        _writable_dir(args.csv)
+    actuators = _actuators(args)
+    result = simulate(cases, gains=Gains(k0=args.k0), options=options, disturbance=dist,
+                      seed=args.seed, duration=duration, actuators=actuators,
+                      limits=Limits(None, None) if args.no_limits else None,
+                      record_interval=(_record_interval(args.dt, duration)
+                                       if args.csv is not None else None))
+    if args.csv is not None:
+        with atomic_file(args.csv) as tmp:
+            result.to_frame().to_csv(tmp, index=False)
+    rows = result.summary_records()
+    numbers = [getattr(c, "number", None) for c in cases]
+    records = [_record(r, n) for r, n in zip(rows, numbers)]
+    if args.json:
+        payload = records if args.scenario == "all" else records[0]
+        print(json.dumps(payload))
+    else:
+        for r in records:
+            name = f"scenario {r['scenario']}" if r["scenario"] else "custom"
+            print(f"{name}: status={r['status']} "
+                  f"position_error={_fmt(r['position_error'])} m "
+                  f"heading_error={_fmt(r['heading_error'])} rad "
+                  f"final_v={_fmt(r['final_v'])} final_omega={_fmt(r['final_omega'])} "
+                  f"mode_switches={r['mode_switches']}")
+    sys.stdout.flush()
+    return 0
+
+
+def _reproduce(args) -> int:
+    from .files import atomic_directory, is_output_directory
+
+    out = args.out
+    if str(out).strip() == "":
+        raise UsageError("--out must name a directory, got ''")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not is_output_directory(out):
+        raise UsageError(f"--out {out} is a non-empty directory that polarsmc did not "
+                         "write (no manifest.json); choose a new or an earlier output "
+                         "directory")
+    existing = next(p for p in (out, *out.parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {out}: permission denied")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .. import __version__
+    from .plotting import scenario_figure
+    from ..model.scenarios import scenarios
+    from ..sim.simulate import simulate
+
+    cases = scenarios()
+    result = simulate(cases, seed=args.seed)
+    frame = result.to_frame()
+    summary = result.summary()
+    summary.insert(0, "seed", args.seed)
+    record = {"command": "polarsmc reproduce", "seed": args.seed, "version": __version__,
+              "options": _describe(result.options), "switching": _describe(result.switching),
+              "disturbance": _describe(result.disturbance)}
+    summary["options"] = json.dumps(record["options"], sort_keys=True)
+    with atomic_directory(out, record) as tmp:
+        for i, c in enumerate(cases):
+            frame[frame["run"] == i].to_csv(tmp / f"scenario_{c.number}.csv", index=False)
+            fig = scenario_figure(result, run=i)
+            fig.savefig(tmp / f"scenario_{c.number}.png", dpi=120)
+            plt.close(fig)
+        summary.to_csv(tmp / "summary.csv", index=False)
+        if args.animate is not None:
+            from .animation import write_gif
+
+            run = [c.number for c in cases].index(args.animate)
+            write_gif(result, tmp / f"scenario_{args.animate}.gif", run=run)
+    gif = "" if args.animate is None else f", scenario_{args.animate}.gif"
+    print(f"wrote 6 scenarios, summary.csv, 6 figures{gif} and manifest.json to {out}")
+    sys.stdout.flush()
+    return 0
+
+
+def _executor(args):
+    """A context manager giving the executor the sweep runs on (None: in-process)."""
+    import contextlib
+
+    if args.scheduler is not None:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UsageError("--scheduler needs dask.distributed (pip install "
+                             "'polarsmc[sweep]')") from None
+
+        @contextlib.contextmanager
+        def dask():
+            try:
+                client = Client(args.scheduler, timeout=10)
+            except (OSError, TimeoutError) as exc:
+                raise UsageError(f"cannot reach the dask scheduler {args.scheduler}: "
+                                 f"{exc}") from None
+            with client:
+                yield client.get_executor()
+        return dask()
+    if args.workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        return ProcessPoolExecutor(args.workers,
+                                   mp_context=multiprocessing.get_context("spawn"))
+    return contextlib.nullcontext(None)
+
+
+def _sweep(args) -> int:
+    from .files import atomic_file
+    from ..sim.params import Options, Repaired
+    from ..studies.regions import map_verdict, region_map
+
+    suffix = args.out.suffix.lower()
+    if suffix not in (".parquet", ".csv"):
+        raise UsageError(f"--out must end in .parquet or .csv, got {args.out.name!r}")
+    _writable_dir(args.out)
+    options = Options(system=args.system, derivative=args.derivative, dt=args.dt,
+                      rtol=args.rtol, atol=args.rtol * 1e-3, early_exit=args.early_exit,
+                      controller=args.controller, repaired=Repaired(k0=args.repaired_k0,
+                                        smooth_width=args.repaired_smooth_width))
+    actuators = _actuators(args)
+    from ..laws.kanayama import applies
+    from ..model.case import Case
+    from ..studies.regions import MAPS
+
+    spec = MAPS[args.map]
+    if not applies(args.controller, Case(spec.reference, spec.reference.start)):
+        raise UsageError(f"--controller {args.controller} stabilises a fixed posture; "
+                         f"the reference of map {args.map!r} moves (use --map point)")
+    total = args.grid ** 2 * args.headings
+    bar = None
+    if not args.no_progress and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, unit="run", desc=f"map {args.map}")
+    try:
+        with _executor(args) as executor:
+            table = region_map(args.map, n=args.grid, headings=args.headings,
+                               options=options, executor=executor, chunk=args.chunk,
+                               progress=None if bar is None else bar.update,
+                               actuators=actuators)
+    finally:
+        if bar is not None:
+            bar.close()
+    with atomic_file(args.out) as tmp:
+        if suffix == ".parquet":
+            table.to_parquet(tmp, index=False)
+        else:
+            table.to_csv(tmp, index=False)
+    verdict = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+               for k, v in map_verdict(table).items()}
+    print(json.dumps(dict(map=args.map, system=args.system, derivative=args.derivative,
+                          controller=args.controller, **verdict)))
+    sys.stdout.flush()
+    return 0
+
+
+def _describe(obj) -> dict:
+    from dataclasses import asdict
+
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(obj).items()}
+
+
+def _version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("polarsmc")
+    except Exception:  # noqa: BLE001 - not installed: the source tree's own
+        return "unknown"
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+def _error(message: str, status: int) -> int:
+    try:
+        print(f"polarsmc: {message}", file=sys.stderr)
+    except OSError:
+        pass
+    return status
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``polarsmc`` console script.
+
+    Exit status: 0 done; 2 bad input or an output that cannot be written (one line on
+    stderr); 130 interrupted (SIGINT), 143 terminated (SIGTERM), leaving no partial file
+    under a final name.  A closed stdout (``polarsmc run ... | head``) ends quietly.
+    """
+    called = argv is not None          # from Python: put SIGTERM back afterwards
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:                 # not the main thread: leave SIGTERM alone
+        previous = None
+    try:
+        args = _parser().parse_args(_join_negative_triples(argv))
+        command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
+        return command(args)
+    except (UsageError, ParameterError) as exc:
+        return _error(f"error: {exc}", 2)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)       # the reader has gone: stop quietly
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        where = f" {exc.filename}" if exc.filename else ""
+        return _error(f"error: cannot write{where}: {exc.strerror or exc}", 2)
+    except KeyboardInterrupt:
+        return _error("interrupted; no partial output was left", 130)
+    except Terminated:
+        return _error("terminated; no partial output was left", 143)
+    finally:
+        if called:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
+        else:                           # the work is done: a late signal changes nothing
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

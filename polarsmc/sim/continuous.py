@@ -1,0 +1,214 @@
+"""The continuous-time closed loop: the law evaluated at every instant, as in Theorem 1.
+
+The state ``(x, y, theta, v, omega)`` follows (10) and (22) with ``u`` the law of the
+current mode evaluated at every stage of an adaptive Dormand-Prince 5(4) step
+(:func:`~polarsmc.sim.plant.embedded_rk`); the reference moves exactly along (12).  The
+discrete parts stay discrete and are evaluated between steps: the supervisor's mode, the
+reference's stop inside ``rho_eps`` and the origin rule.  A step never crosses a record
+instant, a change of the reference's velocity, an instant where the held disturbance
+changes (if there is one), the end of a block, or more than ``max_step``; near the origin
+it is also short enough that the reference cannot pass through ``rho_eps`` unseen.
+
+The bookkeeping at each accepted instant is the sampled loop's own
+(:func:`polarsmc.sim.sampled._instant`): the same laws, records, checks and tallies, with the
+integrals over the step just taken.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .actuators import actuate, bounded_rate, clamp
+from ..laws.dixon import dixon_radius, oscillator_rate
+from ..base.enums import Controller, Status
+from ..model.kinematics import cartesian_rates, wrap_angle
+from .sampled import _control, _finite_and_bounded, _input_fails, _instant, _law_gains, \
+    _settled_long_enough, _stop, _tally
+from .plant import DOPRI5, embedded_rk
+from ..model.reference import reference_step
+
+__all__ = ["closed_loop_rhs", "run_continuous_block"]
+
+#: Smallest step the controller accepts before the run ends with status "stalled" (s).
+H_MIN = 1e-10
+#: Steps a run may try, beyond ten per disturbance period, before it is "stalled": a
+#: step that collapses (the input growing without bound, as near D = 0) would otherwise
+#: crawl for hours.
+STEP_BUDGET = 100_000
+#: A run whose accepted steps stay below H_CRAWL for CRAWL_STEPS steps in a row is
+#: "stalled" too: the step has collapsed onto a discontinuity of the right-hand side
+#: (the exact reading switches with sgn(s_theta), a Filippov sliding motion) and would
+#: spend its whole budget there.
+H_CRAWL = 1e-5
+CRAWL_STEPS = 2_000
+
+
+@njit(cache=True, inline="always")
+def _polar_angle(x, y, phi_prev):
+    """atan2(y, x) on the branch closest to ``phi_prev`` (``phi_prev`` at the origin)."""
+    if x == 0.0 and y == 0.0:
+        return phi_prev
+    return phi_prev + wrap_angle(math.atan2(y, x) - phi_prev)
+
+
+@njit(cache=True, inline="always")
+def closed_loop_rhs(t, y, args, k, i):
+    """(10) and (22) with ``u`` the law of the step's mode at time ``t`` into the step,
+    as the actuators deliver it (:func:`~polarsmc.sim.actuators.actuate`; with bounds on
+    ``|v|``, ``|omega|`` a saturated integrator).
+
+    ``y = (x, y, theta, v, omega)``, followed by Dixon et al.'s oscillator ``(zd1, zd2)``
+    with ``controller="dixon"``; ``args = (gains, opt, mode, held, reference, phi_c,
+    phi_r, f1, f2, t0, alpha0)`` with ``reference = (x_r, y_r, theta_r, v_r, omega_r)`` at
+    the start ``t0`` of the step, ``phi_c``, ``phi_r`` the polar angles there and
+    ``alpha0`` the run's (for the oscillator's radius).
+    """
+    gains, opt, mode, held, ref, phi_c0, phi_r0, f1, f2, t0, alpha0 = args
+    x_r0, y_r0, theta_r0, v_r, omega_r = ref
+    x_r, y_r, theta_r = reference_step(x_r0, y_r0, theta_r0, v_r, omega_r, t)
+    rho = math.sqrt(y[0] * y[0] + y[1] * y[1])
+    rho_r = math.sqrt(x_r * x_r + y_r * y_r)
+    phi = _polar_angle(y[0], y[1], phi_c0)
+    phi_r = _polar_angle(x_r, y_r, phi_r0)
+    dixon = opt.controller == Controller.DIXON
+    zd1 = y[5] if dixon else 0.0
+    zd2 = y[6] if dixon else 0.0
+    u1, u2, _, _, _, _, beta = _control(mode, y[0], y[1], y[2], y[3], y[4], rho, phi, x_r,
+                                        y_r, theta_r, phi_r, rho_r, v_r, omega_r, gains, opt,
+                                        np.nan, zd1, zd2, alpha0, t0 + t)
+    if dixon:
+        k[i, 5], k[i, 6] = oscillator_rate(zd1, zd2, alpha0, beta, t0 + t, opt)
+    if held:
+        k[i, 0], k[i, 1], k[i, 2] = 0.0, 0.0, 0.0
+    else:
+        k[i, 0], k[i, 1], k[i, 2] = cartesian_rates(y[0], y[1], y[2], y[3], y[4])
+    if not opt.limited:
+        k[i, 3] = opt.g1 * u1 - f1
+        k[i, 4] = opt.g2 * u2 - f2
+        return
+    u1, u2 = actuate(u1, u2, y[3], y[4], opt)
+    k[i, 3] = bounded_rate(y[3], opt.g1 * u1 - f1, opt.v_max)    # saturated integrator
+    k[i, 4] = bounded_rate(y[4], opt.g2 * u2 - f2, opt.w_max)
+
+
+dopri5_closed_loop = embedded_rk(closed_loop_rhs, DOPRI5)
+
+
+@njit(cache=True, inline="always")
+def _step_limit(t, t_stop, st, v_r, rec_dt, opt, seg_t, n_seg):
+    """The largest step allowed from ``t``: no crossing of a boundary the loop must see."""
+    limit = min(t_stop, t + opt.max_step)
+    if rec_dt > 0.0:
+        limit = min(limit, (math.floor(t / rec_dt + 1e-9) + 1.0) * rec_dt)
+    if opt.f_period > 0.0:
+        limit = min(limit, (math.floor(t / opt.f_period + 1e-9) + 1.0) * opt.f_period)
+    for m in range(1, n_seg):
+        if seg_t[m] > t + 1e-12:
+            limit = min(limit, seg_t[m])
+            break
+    if not st.frozen and v_r != 0.0:          # do not jump over the reference's stop
+        rho_r = math.sqrt(st.x_r * st.x_r + st.y_r * st.y_r)
+        near = (rho_r - 0.5 * opt.rho_eps) / abs(v_r)
+        limit = min(limit, t + max(near, 1e-6))
+    return limit
+
+
+@njit(cache=True, inline="always")
+def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t, seg_v,
+                    seg_w, n_seg, dist, tally, rec, final):
+    st = state[i]
+    law_gains = _law_gains(gains[i])
+    dt = opt.dt
+    horizon = n_steps * dt
+    t_stop = min(k_stop + 1, n_steps) * dt
+    rec_dt = rec_every * dt
+    n = 7 if opt.controller == Controller.DIXON else 5    # with the oscillator z_d
+    y = np.empty(n)
+    y_new = np.empty(n)
+    y_stage = np.empty(n)
+    kk = np.empty((7, n))
+    tiny = 1e-9 * dt
+    budget = STEP_BUDGET + 10 * n_steps
+    crawl = 0
+    while not st.done:
+        t = st.t
+        last = t >= horizon - tiny
+        if t >= t_stop - tiny and not last:
+            return                                  # the next block goes on from here
+        kd = min(int(math.floor(t / dt + 1e-9)), n_steps - 1) - k_start
+        f1 = dist[i, kd, 0] if 0 <= kd < dist.shape[1] else 0.0
+        f2 = dist[i, kd, 1] if 0 <= kd < dist.shape[1] else 0.0
+        u1, u2, _, _, det, mode, held, v_r, omega_r, distance, f1, f2, _ = _instant(
+            t, t > 0.0, st, tally[i], final[i], law_gains, opt, seg_t[i], seg_v[i],
+            seg_w[i], n_seg[i], f1, f2)
+        if rec_every > 0:
+            j = int(math.floor(t / rec_dt + 0.5))
+            if abs(t - j * rec_dt) <= tiny and j < rec.shape[1]:
+                rec[i, j] = final[i]
+        if _input_fails(st, t, u1, u2, det, mode, opt):
+            return
+        if last or _settled_long_enough(tally[i], t, opt):
+            _tally(tally[i], t, dt, True, mode, distance, final[i], st.v, st.omega, u1, u2,
+                   opt)
+            st.done = True
+            return
+        limit = _step_limit(t, t_stop, st, v_r, rec_dt, opt, seg_t[i], n_seg[i])
+        h = min(st.h, limit - t) if st.h > 0.0 else min(1e-3, limit - t)
+        y[0], y[1], y[2], y[3], y[4] = st.x, st.y, st.theta, st.v, st.omega
+        if n == 7:
+            y[5], y[6] = st.zd1, st.zd2
+        args = (law_gains, opt, mode, held, (st.x_r, st.y_r, st.theta_r, v_r, omega_r),
+                st.phi, st.phi_r, f1, f2, t, st.alpha0)
+        err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
+        tally[i].steps += 1
+        while not err <= 1.0 or tally[i].steps > budget:
+            if tally[i].steps > budget:
+                _stop(st, Status.STALLED, t)
+                return
+            if h <= H_MIN or not math.isfinite(err) and h <= 1e-6:
+                status = Status.STALLED if math.isfinite(err) else Status.DIVERGED
+                _stop(st, status, t)
+                return
+            shrink = 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** -0.2)
+            h = max(h * shrink, H_MIN)
+            err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
+            tally[i].steps += 1
+        crawl = crawl + 1 if h < H_CRAWL else 0
+        if crawl > CRAWL_STEPS:
+            _stop(st, Status.STALLED, t)
+            return
+        _tally(tally[i], t, h, False, mode, distance, final[i], st.v, st.omega, u1, u2, opt)
+        t_new = limit if t + h >= limit - tiny else t + h
+        grow = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
+        st.h = h * grow
+        st.x, st.y, st.theta, st.v, st.omega = y_new[0], y_new[1], y_new[2], y_new[3], y_new[4]
+        if opt.limited:                   # the saturated integrator's bound, exactly
+            st.v = clamp(st.v, opt.v_max)
+            st.omega = clamp(st.omega, opt.w_max)
+        if n == 7:                        # the oscillator, back on its radius delta_d
+            scale = dixon_radius(t_new, st.alpha0, opt)[0] / math.hypot(y_new[5], y_new[6])
+            st.zd1, st.zd2 = scale * y_new[5], scale * y_new[6]
+        st.rho = math.sqrt(st.x * st.x + st.y * st.y)
+        st.phi = _polar_angle(st.x, st.y, st.phi)
+        if v_r != 0.0 or omega_r != 0.0:
+            st.x_r, st.y_r, st.theta_r = reference_step(st.x_r, st.y_r, st.theta_r, v_r,
+                                                        omega_r, h)
+        st.phi_r = _polar_angle(st.x_r, st.y_r, st.phi_r)
+        st.t = t_new
+        if not _finite_and_bounded(st, opt.diverge_bound):
+            _stop(st, Status.DIVERGED, t_new)
+            return
+
+
+@njit(cache=True, parallel=True)
+def run_continuous_block(k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t,
+                         seg_v, seg_w, n_seg, dist, tally, rec, final):
+    """Advance every run of the continuous system from its current instant to the end of
+    the block of disturbance periods ``k_start .. k_stop`` (arguments as for
+    :func:`polarsmc.sim.sampled.run_block`)."""
+    for i in prange(state.shape[0]):
+        _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t,
+                        seg_v, seg_w, n_seg, dist, tally, rec, final)

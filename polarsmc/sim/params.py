@@ -1,0 +1,691 @@
+"""Frozen, validated parameter sets: controller gains, switching rule, disturbance, options.
+
+Each dataclass checks its fields once, in ``__post_init__``, and raises
+:class:`ParameterError` (a :class:`ValueError`) naming the parameter and the rule it breaks.
+Defaults are the paper's (Section IV) where the paper gives a value and a documented choice of
+ours where it does not.
+
+The checks are strict about types: a number is a Python or NumPy integer or float (not a
+string, not a bool), an integer is a Python or NumPy integer (not a bool, not a float with a
+whole value), a flag is ``True`` or ``False`` (Python or NumPy), and a choice is one of the
+listed strings.  Messages quote the offending value through :func:`show`, which keeps them
+short whatever was passed.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+__all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
+           "Dixon", "Aicardi", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
+           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "DISTURBANCE_KINDS",
+           "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool", "check_choice"]
+
+
+from ..base.validation import (ParameterError, _coerce, check_bool, check_choice,  # noqa: F401
+                               check_finite, check_int, check_nonnegative, check_positive,
+                               show)
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Gains of the position controllers (17)/(20), (32)/(33) and the heading controller (34)/(35).
+
+    Parameters
+    ----------
+    k0 : float
+        Weight of ``|s_theta|`` in the surfaces (17), (32); the paper requires ``k0 > 1``.
+    k1, k2, k3 : float
+        Gains of the sliding variables (14) used by the position controllers, all > 0.
+    k3_heading : float
+        ``k3`` of the heading-direction controller (34), (35); the paper uses 2.
+    q1, q2 : float
+        Diagonal of ``Q > 0`` in (20), (33), (35).
+    p1, p2 : float
+        Diagonal of ``P = P0 + Pf > 0``.
+    fm1, fm2 : float
+        Disturbance bounds ``f_mi >= 0`` of Assumption 1 (``Pf``); ``eta_i = p_i - f_mi`` is
+        ``P0``, which Theorem 1 needs > 0, so ``fm1 < p1`` and ``fm2 < p2`` are required.
+
+    Examples
+    --------
+    >>> Gains().k0
+    1.1
+    >>> Gains(k0=0.9)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: k0 must be > 1 (the surface (17) requires it), got 0.9
+    >>> Gains(fm1=2.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: fm1 must be < p1 (eta_1 = p1 - fm1 > 0, Theorem 1), got fm1=2.0 >= p1=1.0
+    """
+
+    k0: float = 1.1
+    k1: float = 2.0
+    k2: float = 2.0
+    k3: float = 0.002
+    k3_heading: float = 2.0
+    q1: float = 10.0
+    q2: float = 10.0
+    p1: float = 1.0
+    p2: float = 1.0
+    fm1: float = 0.5
+    fm2: float = 0.5
+
+    def __post_init__(self):
+        k0 = check_finite("k0", self.k0)
+        if not k0 > 1.0:
+            raise ParameterError(
+                f"k0 must be > 1 (the surface (17) requires it), got {show(self.k0)}")
+        object.__setattr__(self, "k0", k0)
+        pos = {n: check_positive for n in ("k1", "k2", "k3", "k3_heading", "q1", "q2", "p1", "p2")}
+        pos.update(fm1=check_nonnegative, fm2=check_nonnegative)
+        _coerce(self, pos)
+        for i in (1, 2):
+            fm, p = getattr(self, f"fm{i}"), getattr(self, f"p{i}")
+            if not fm < p:
+                raise ParameterError(
+                    f"fm{i} must be < p{i} (eta_{i} = p{i} - fm{i} > 0, Theorem 1), "
+                    f"got fm{i}={show(fm)} >= p{i}={show(p)}")
+
+    @property
+    def eta(self) -> tuple[float, float]:
+        """``(eta_1, eta_2) = diag(P0) = diag(P - Pf)``; Theorem 1 needs both > 0."""
+        return (self.p1 - self.fm1, self.p2 - self.fm2)
+
+
+@dataclass(frozen=True)
+class Switching:
+    """Thresholds of Table I's supervisor, which the paper does not give.
+
+    The heading-direction controller is entered when the reference is still
+    (``|v_r| <= still_speed``), the planar distance to the reference is below ``enter_distance``
+    and the robot's speed ``|v_c|`` is below ``enter_speed``.  It is left (back to the position
+    controller) when the reference moves or the distance exceeds ``exit_distance``; since (35)
+    sets ``u1 = 0``, the disturbance can push the robot away while it turns, and this
+    hysteresis band is what brings the position controller back.
+
+    Parameters
+    ----------
+    enter_distance : float
+        Planar distance to the (still) reference below which the heading mode is entered
+        (m, > 0).
+    exit_distance : float
+        Distance above which the heading mode is left (m); must be > ``enter_distance``.
+    enter_speed : float
+        Robot speed ``|v_c|`` below which the heading mode is entered (m/s, > 0).
+    still_speed : float
+        The reference counts as still when ``|v_r| <= still_speed`` (m/s, >= 0).
+    brake : bool
+        ``True`` (the default) departs from (35): in the heading mode it sets
+        ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
+        so that the robot stops instead of coasting at the speed it had when the mode began.
+        With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the
+        seed; the book's reproducibility chapter shows both.
+    n_surface : bool
+        ``False`` keeps the surface (17) and law (20) for ``v_r < 0`` too (Table I's second
+        row switched off), to show what the N-surface is for.
+
+    Examples
+    --------
+    >>> Switching(enter_distance=0.2, exit_distance=0.1)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: exit_distance must be > enter_distance (hysteresis), got 0.1 <= 0.2
+    """
+
+    enter_distance: float = 0.05
+    exit_distance: float = 0.25
+    enter_speed: float = 0.02
+    still_speed: float = 1e-9
+    brake: bool = True
+    n_surface: bool = True
+
+    def __post_init__(self):
+        _coerce(self, {"enter_distance": check_positive, "exit_distance": check_positive,
+                       "enter_speed": check_positive, "still_speed": check_nonnegative,
+                       "brake": check_bool, "n_surface": check_bool})
+        if not self.exit_distance > self.enter_distance:
+            raise ParameterError(
+                "exit_distance must be > enter_distance (hysteresis), "
+                f"got {show(self.exit_distance)} <= {show(self.enter_distance)}")
+
+
+DISTURBANCE_KINDS = ("gaussian", "clipped", "none", "constant", "sine", "worst")
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """Input disturbance ``f`` of (18)/(22), an acceleration (m/s², rad/s²).
+
+    ``f`` enters the velocity-level plant (22), ``z_dot = z_r_dot + u - f`` with
+    ``z = (v, omega)``, so it is an acceleration; the paper calls its units N, an
+    erratum.  Every kind is piecewise constant on its own grid of ``sample_period``: it is
+    a signal of time (or, for ``"worst"``, of the state sampled on that grid), the same
+    whatever the control period of the sampled system or the steps of the continuous one.
+
+    Parameters
+    ----------
+    kind : {"gaussian", "clipped", "none", "constant", "sine", "worst"}
+        ``"gaussian"`` is Section IV's: independent normal draws, mean 0, variance
+        ``variance``, one per sample period.  A Gaussian is unbounded, so it breaks
+        Assumption 1; ``"clipped"`` clips the same draws to ``|f_i| <= bound`` and
+        satisfies it.  ``"none"`` is f = 0.  The three bounded classes of Assumption 1 at
+        its bound: ``"constant"`` is ``f = (bound, bound)``; ``"sine"`` is ``f =
+        bound (sin w t, cos w t)`` with ``w = 2 pi / period``, slowly varying;
+        ``"worst"`` is ``f = -bound sgn(A^T s)``, the disturbance within the bound that
+        makes ``d/dt |s|^2 / 2`` largest at the sampled state (``s`` the sliding variable of
+        the current mode and ``A = I + k0 sgn(s_theta) g e_2^T`` the factor by which ``f``
+        enters its derivative; in the heading mode ``s = (v_c - v_r, s_theta)``, ``A = I``).
+    variance : float
+        Variance of each Gaussian draw (>= 0, (m/s²)²); the paper's 0.5.
+    bound : float
+        ``f_m`` of Assumption 1 for ``"clipped"``, ``"constant"``, ``"sine"`` and
+        ``"worst"`` (>= 0, m/s² and rad/s²).
+    sample_period : float or None
+        The grid on which ``f`` is drawn or evaluated and then held (s); a multiple of the
+        control period ``Options.dt``.  ``None``: the control period (1 ms by default).
+    period : float
+        Period of ``"sine"`` (s, > 0).
+
+    Examples
+    --------
+    >>> Disturbance(kind="worst", bound=0.5).kind
+    'worst'
+    """
+
+    kind: str = "gaussian"
+    variance: float = 0.5
+    bound: float = 0.5
+    sample_period: float | None = None
+    period: float = 10.0
+
+    def __post_init__(self):
+        check_choice("disturbance kind", self.kind, DISTURBANCE_KINDS)
+        _coerce(self, {"variance": check_nonnegative, "bound": check_nonnegative,
+                       "period": check_positive})
+        if self.sample_period is not None:
+            object.__setattr__(self, "sample_period",
+                               check_positive("sample_period", self.sample_period))
+
+
+@dataclass(frozen=True)
+class Kanayama:
+    """Gains of the classical baseline, Kanayama et al.'s tracking law with a velocity loop.
+
+    ``v_k = v_r cos e_theta + kx e_x``, ``omega_k = omega_r + v_r (ky e_y + kth sin e_theta)``
+    with the errors in the robot's frame, and ``u = kv (z_k - z)`` drives the velocity-level
+    plant (22) to them.  ``ky = kth**2 / 4`` is the critically damped choice for the
+    linearised heading/lateral loop.
+
+    Parameters
+    ----------
+    kx : float
+        Gain of the along-track error ``e_x`` (> 0).
+    ky : float
+        Gain of the cross-track error ``e_y`` (> 0).
+    kth : float
+        Gain of the heading error ``sin e_theta`` (> 0).
+    kv : float
+        Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
+    """
+
+    kx: float = 1.0
+    ky: float = 1.0
+    kth: float = 2.0
+    kv: float = 10.0
+
+    def __post_init__(self):
+        _coerce(self, {n: check_positive for n in ("kx", "ky", "kth", "kv")})
+
+
+@dataclass(frozen=True)
+class Dixon:
+    """Gains of Dixon et al.'s unified tracking and regulation controller with a velocity
+    loop (:func:`polarsmc.laws.kanayama.dixon_control`).
+
+    The defaults follow one rule, stated in :mod:`polarsmc.laws.kanayama`: ``k1 = k2 =
+    alpha1 = lambda``, ``kv = 100 lambda``, ``eps1 = 0.02`` and ``alpha0`` from the
+    initial error, with ``lambda = 2.55`` so that the settling time on Scenario 1 (f = 0,
+    continuous system) equals the paper's controller's.
+
+    Parameters
+    ----------
+    k1 : float
+        Gain of the auxiliary error ``w`` (> 0).
+    k2 : float
+        Gain of ``z_tilde = z_d - z`` (> 0).
+    alpha0 : float or None
+        Initial excess of the oscillator's radius, ``delta_d(0) = alpha0 + eps1`` (> 0);
+        ``None`` (default): the size of the run's initial error, ``|(w, z1, z2)(0)|``
+        (:func:`polarsmc.laws.dixon.dixon_start`).
+    alpha1 : float
+        Decay rate of ``delta_d = alpha0 exp(-alpha1 t) + eps1`` (1/s, > 0).
+    eps1 : float
+        Final radius of the oscillator, ``|z_d| -> eps1`` (> 0): the persistent
+        excitation, and the ultimate bound of ``|z| = |(theta_tilde, z2)|``.
+    kv : float
+        Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
+    """
+
+    k1: float = 2.55
+    k2: float = 2.55
+    alpha0: float | None = None
+    alpha1: float = 2.55
+    eps1: float = 0.02
+    kv: float = 255.0
+
+    def __post_init__(self):
+        _coerce(self, {n: check_positive for n in ("k1", "k2", "alpha1", "eps1", "kv")})
+        _coerce(self, {"alpha0": _bound})
+
+
+@dataclass(frozen=True)
+class Aicardi:
+    """Gains of Aicardi et al.'s polar-coordinate posture stabiliser with a velocity loop
+    (:func:`polarsmc.laws.kanayama.aicardi_control`).
+
+    ``v = gamma cos(alpha) e``, ``omega = k alpha + gamma cos(alpha) sin(alpha) / alpha
+    (alpha + h theta)``.  The defaults follow one rule, stated in
+    :mod:`polarsmc.laws.kanayama`: ``gamma = lambda``, ``k = 2 lambda``, ``kv = 10 lambda``
+    and ``h = 1``, with ``lambda = 2.16`` so that the settling time on Scenario 2 (f = 0,
+    continuous system) equals the paper's controller's.
+
+    Parameters
+    ----------
+    gamma : float
+        Gain of the distance ``e`` (1/s, > 0).
+    k : float
+        Gain of the heading angle ``alpha`` (1/s, > 0).
+    h : float
+        Weight of the goal angle ``theta`` (> 0).
+    kv : float
+        Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
+    """
+
+    gamma: float = 2.16
+    k: float = 4.32
+    h: float = 1.0
+    kv: float = 21.6
+
+    def __post_init__(self):
+        _coerce(self, {n: check_positive for n in ("gamma", "k", "h", "kv")})
+
+
+def amplified_bounds(k0: float, fm1: float, fm2: float) -> tuple[float, float]:
+    """Bounds of ``|(A f)_i|``, ``A = I + k0 sgn(s_theta) g e_2^T``, for ``|f_i| <= fm_i``:
+    ``(fm1 + sqrt(2) k0 fm2, (1 + sqrt(2) k0) fm2)``, since ``(A f)_1 = f1 + k0
+    sgn(s_theta) g1 f2``, ``(A f)_2 = (1 + k0 sgn(s_theta) g2) f2`` and ``|g1|, |g2| <=
+    |cos a| + |sin a| <= sqrt(2)``.
+
+    Examples
+    --------
+    >>> [round(b, 4) for b in amplified_bounds(0.5, 0.5, 0.5)]
+    [0.8536, 0.8536]
+    """
+    r = math.sqrt(2.0) * k0
+    return (fm1 + r * fm2, (1.0 + r) * fm2)
+
+
+#: The repaired controller's bound on ``k0``: ``|g2| <= sqrt(2)``, so ``k0 < 1/sqrt(2)``
+#: keeps ``D = 1 + k0 sgn(s_theta) g2 >= 1 - sqrt(2) k0 > 0``.
+REPAIRED_K0_MAX = 1.0 / math.sqrt(2.0)
+
+
+@dataclass(frozen=True)
+class Repaired:
+    """The gain of the repaired controller (``Options(controller="repaired")``).
+
+    The repaired controller is Table I's: the surfaces (17)/(32), the laws (20)/(33) read
+    exactly (the 2x2 system in ``u`` solved, ``derivative="exact"`` whatever
+    ``Options.derivative`` says) and the heading controller (34)/(35), with ``k0`` taken
+    from here instead of :attr:`Gains.k0`.  ``D = 1 + k0 sgn(s_theta) g2`` with ``|g2| <=
+    sqrt(2)`` (``g = R(a) (sat rho_e, sat phi_e)``, the switches bounded by 1), so
+    ``k0 < 1/sqrt(2)`` keeps ``D >= 1 - sqrt(2) k0 > 0`` in every state and both modes
+    (the N-surface (32) negates ``g2``, which leaves the bound unchanged).  The price: the
+    paper's ``k0 > 1``, which (29) uses to make the position errors converge whatever
+    ``s_theta`` does, is given up.
+
+    The disturbance enters ``ds/dt`` as ``-A f`` with ``A = I + k0 sgn(s_theta) g e_2^T``,
+    ``|(A f)_1| <= fm1 + sqrt(2) k0 fm2`` and ``|(A f)_2| <= (1 + sqrt(2) k0) fm2``; the
+    reaching argument (28) needs ``P`` to dominate these bounds (:meth:`check`).
+
+    ``|s_theta|`` makes the exact law jump where ``s_theta`` changes sign (``A`` holds
+    ``sgn(s_theta)``); with ``f != 0`` a sliding motion on ``s_theta = 0`` appears, which
+    an adaptive integrator cannot step across.  ``smooth_width = w > 0`` replaces
+    ``|s_theta|`` by the Huber function ``h`` (:func:`~polarsmc.laws.surfaces.abs_smooth`):
+    ``|s_theta|`` for ``|s_theta| >= w``, ``s_theta^2 / (2 w) + w / 2`` inside, with ``h' =
+    sat(s_theta / w)``, ``|h'| <= 1``, so ``A = I + k0 h'(s_theta) g e_2^T`` is
+    continuous and ``D = 1 + k0 h' g2 >= 1 - sqrt(2) k0`` still.  The default is
+    the smoothed surface with ``w = 0.05`` (the width of ``Options.boundary_layer``): with
+    ``|s_theta|`` the closed loop's solutions are Filippov solutions whose sliding motion
+    on ``s_theta = 0`` the reaching argument does not cover, and the continuous system
+    stalls there (Scenario 6 under the disturbance at the bound; a refinement check that
+    leaves only 0.43-0.60 of the cells of a map unchanged); with ``h`` the law is
+    continuous, ``ds/dt = -Q s - P sat(s) - A f`` holds at every instant, and the maps
+    are as large or larger (``benchmarks/repaired.json``).  The cost: inside the band the
+    surface is not (17); it exceeds it by at most ``k0 (w / 2) |g|``.  ``None`` keeps the
+    surfaces' ``|s_theta|``.
+
+    Parameters
+    ----------
+    k0 : float
+        Weight of ``|s_theta|`` in the surfaces, ``0 <= k0 < 1/sqrt(2)``
+        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is a round value inside the plateau
+        0 <= k0 <= 0.55 of a sweep of the line map, where every start converges (chapter
+        "A repaired controller"; k0 = 0 included, so the bounded D does the work, and
+        k0 > 0 helps the point map); from 0.6 on, the velocities escape in finite time
+        from some far starts during reaching; at 0.7 a third of the starts fail.
+    smooth_width : float or None
+        A finite number ``> 0`` (default 0.05): the width ``w`` of the smoothed
+        ``h(s_theta)``; ``None``: the surfaces' ``|s_theta|``.
+
+    Examples
+    --------
+    >>> round(Repaired().margin, 4)
+    0.2929
+    >>> Repaired(k0=0.75)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: repaired k0 must be >= 0 and < 1/sqrt(2) = 0.70711 (D = 1 + k0 sgn(s_theta) g2 >= 1 - sqrt(2) k0 > 0), got 0.75
+    >>> Repaired().w_theta, Repaired(smooth_width=None).w_theta
+    (0.05, 0.0)
+    """
+
+    k0: float = 0.5
+    smooth_width: float | None = 0.05
+
+    def __post_init__(self):
+        k0 = check_finite("repaired k0", self.k0)
+        if not 0.0 <= k0 < REPAIRED_K0_MAX:
+            raise ParameterError(
+                f"repaired k0 must be >= 0 and < 1/sqrt(2) = {REPAIRED_K0_MAX:.5f} "
+                f"(D = 1 + k0 sgn(s_theta) g2 >= 1 - sqrt(2) k0 > 0), got {show(self.k0)}")
+        object.__setattr__(self, "k0", k0)
+        if self.smooth_width is not None:
+            object.__setattr__(self, "smooth_width",
+                               check_positive("repaired smooth_width", self.smooth_width))
+
+    @property
+    def w_theta(self) -> float:
+        """The compiled laws' width of the smoothed ``|s_theta|``: 0 for ``None``."""
+        return 0.0 if self.smooth_width is None else self.smooth_width
+
+    @property
+    def margin(self) -> float:
+        """``1 - sqrt(2) k0``, the lower bound of ``D`` in every state."""
+        return 1.0 - math.sqrt(2.0) * self.k0
+
+    def amplified(self, gains: Gains) -> tuple[float, float]:
+        """Bounds of ``|(A f)_1|`` and ``|(A f)_2|`` for ``|f_i| <= fm_i`` of ``gains``
+        (:func:`amplified_bounds` with this ``k0``)."""
+        return amplified_bounds(self.k0, gains.fm1, gains.fm2)
+
+    def check(self, gains: Gains) -> Gains:
+        """Raise :class:`ParameterError` unless ``p_i`` exceeds the bound of ``|(A f)_i|``
+        (:meth:`amplified`): the reaching condition of the repaired law.
+
+        Examples
+        --------
+        >>> Repaired().check(Gains(p2=0.7))
+        Traceback (most recent call last):
+        ...
+        polarsmc.ParameterError: p2 must be > (1 + sqrt(2) k0) fm2 = 0.8536 (the disturbance amplified by A = I + k0 sgn(s_theta) g e_2^T, repaired controller with k0=0.5), got p2=0.7
+        """
+        rules = ("fm1 + sqrt(2) k0 fm2", "(1 + sqrt(2) k0) fm2")
+        for i, (bound, rule) in enumerate(zip(self.amplified(gains), rules), start=1):
+            p = getattr(gains, f"p{i}")
+            if not p > bound:
+                raise ParameterError(
+                    f"p{i} must be > {rule} = {bound:.4g} (the disturbance amplified by "
+                    f"A = I + k0 sgn(s_theta) g e_2^T, repaired controller with "
+                    f"k0={show(self.k0)}), got p{i}={show(p)}")
+        return gains
+
+
+def _bound(name: str, value):
+    """``None`` (no bound) or a finite number > 0."""
+    return None if value is None else check_positive(name, value)
+
+
+@dataclass(frozen=True)
+class Actuators:
+    """Bounds of the actuators, which the paper leaves to further study (Section V).
+
+    Every bound is ``None`` (unbounded, the paper's assumption and the default) or a finite
+    number > 0.  The loop applies them to the input ``u`` of every controller, in the
+    sampled and in the continuous system, in this order (:mod:`polarsmc.sim.actuators`):
+
+    1. ``torque``: the computed torque (19), ``tau = H u + F(z)``, is clipped per wheel
+       and the plant receives the acceleration those torques produce,
+       ``u = H^{-1} (tau_clipped - F(z))``;
+    2. ``wheel_acceleration``: if a wheel's angular acceleration ``(u1 -+ b u2) / r``
+       exceeds the bound, both are scaled down by the factor that brings the larger to it.
+       The ratio of the wheels' accelerations (the commanded turn) is kept, and the
+       torques stay within their bound, being a convex combination of the clipped torques
+       and ``F(z)`` (provided ``|F_i(z)|`` alone is within it); a per-wheel clip would
+       not ensure that, since the wheels' torques couple through ``H``;
+    3. ``speed``, ``turn_rate``: the plant is a saturated integrator,
+       ``z_dot = diag(input_gain) u - f`` with a component zeroed while ``|v_c|``
+       (``|omega_c|``) is at its bound and the acceleration would push it beyond, and
+       the velocity clamped to the bound.  This acts on the plant's acceleration, the
+       disturbance included, not on the recorded input: ``u1_applied``, ``u2_applied``
+       are the input after steps 1-2, and their torques (``tau_left``, ``tau_right``)
+       are within the torque bound.  A zeroing of the input itself, before or after the
+       torque clip, makes the closed loop chatter across the bound (the step of the
+       continuous system collapses) or breaks the torque bound by up to ``2 |F(z)|``.
+
+    ``r``, ``b`` and ``H``, ``F`` are those of the ``robot`` passed to
+    :func:`~polarsmc.sim.simulate.simulate`.  A case whose initial velocity is beyond a bound
+    is refused (:class:`ParameterError`): the actuators could not have produced it.
+
+    Parameters
+    ----------
+    speed : float or None
+        Bound on ``|v_c|`` (m/s).
+    turn_rate : float or None
+        Bound on ``|omega_c|`` (rad/s).
+    wheel_acceleration : float or None
+        Bound on each wheel's ``|angular acceleration|`` (rad/s^2).
+    torque : float or None
+        Bound on each wheel's ``|torque|`` (N m).
+
+    Examples
+    --------
+    >>> Actuators(speed=1.0, turn_rate=2.0, torque=5.0).bounded
+    True
+    >>> Actuators().bounded
+    False
+    >>> Actuators(torque=0.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: torque must be > 0, got 0.0
+    """
+
+    speed: float | None = None
+    turn_rate: float | None = None
+    wheel_acceleration: float | None = None
+    torque: float | None = None
+
+    def __post_init__(self):
+        _coerce(self, {n: _bound for n in ("speed", "turn_rate", "wheel_acceleration",
+                                           "torque")})
+
+    @property
+    def bounded(self) -> bool:
+        """Whether any bound is set."""
+        return any(getattr(self, f.name) is not None for f in fields(self))
+
+
+CONTROLLERS = ("chwa", "kanayama", "dixon", "aicardi", "repaired")
+DERIVATIVES = ("kinematic", "exact", "backward")
+SIGNUMS = ("sat", "sign")
+ORIGIN_RULES = ("joint", "cartesian", "freeze")
+SYSTEMS = ("sampled", "continuous")
+
+MAX_SUBSTEPS = 1000
+
+
+@dataclass(frozen=True)
+class Options:
+    """Simulation and implementation choices the paper leaves open.
+
+    Parameters
+    ----------
+    dt : float
+        Control period (s); the controller is sampled every ``dt`` and held (zero-order hold).
+    substeps : int
+        RK4 steps per control period (the integration step is ``dt / substeps``); an integer
+        from 1 to 1000.
+    derivative : {"kinematic", "exact", "backward"}
+        Reading of ``d/dt |s_theta|`` in (20), (33): ``"exact"`` keeps ``omega_c_dot`` (which
+        is the control ``u2`` itself) and solves the resulting 2x2 linear system;
+        ``"kinematic"`` differentiates along the kinematics only (drops ``omega_dot_e``);
+        ``"backward"`` takes ``(|s_theta(t)| - |s_theta(t - dt)|) / dt`` from the previous
+        sample, as a digital implementation would (sampled system only; the kinematic
+        value at a run's first sample and after a change of mode).
+    signum : {"sat", "sign"}
+        ``"sat"`` replaces every signum in the laws and surfaces by ``sat(x / boundary_layer)``,
+        as Section IV does; ``"sign"`` keeps the signum of the theory.
+    boundary_layer : float
+        Width of the saturation (used when ``signum="sat"``).
+    rho_eps : float
+        ``rho_epsilon`` of Section III: below it the reference stops (``v_r = omega_r = 0``),
+        and the controller divides by ``max(rho, rho_eps)`` instead of ``rho``.
+    origin : {"joint", "cartesian", "freeze"}
+        How Section IV's rule "all rates zero for rho_c, rho_r < rho_eps" is read.
+        ``"joint"`` (default): the robot is integrated in Cartesian form (10), which has no
+        singularity at the origin, and its posture is held only while *both* the robot and the
+        (stopped) reference are inside ``rho_eps``.  ``"cartesian"``: never held.
+        ``"freeze"``: (11) is integrated with the robot's rates zero whenever
+        ``rho_c < rho_eps``, whatever the reference does; a robot starting at the origin, as in
+        Scenario 6, then never moves.
+    det_tol : float
+        With ``derivative="exact"``, a run whose determinant falls below this in magnitude
+        stops with status ``"singular"``.
+    diverge_bound : float
+        A run whose state or input leaves this bound (or becomes non-finite) stops with
+        status ``"diverged"``.
+    settle_distance, settle_heading : float
+        Tolerances for the settling times of the summary (m, rad).
+    controller : {"chwa", "kanayama", "dixon", "aicardi", "repaired"}
+        ``"chwa"``: Table I's three controllers.  ``"repaired"``: the same with ``k0``
+        from ``repaired`` (``k0 < 1/sqrt(2)``, so that ``D`` stays away from zero) and
+        the position laws read exactly, whatever ``derivative`` says (:class:`Repaired`);
+        :func:`~polarsmc.sim.simulate.simulate` refuses gains whose ``P`` does not dominate
+        the amplified disturbance (:meth:`Repaired.check`).  The others are the comparison
+        controllers of :mod:`polarsmc.laws.kanayama`, each a kinematic law with a velocity
+        loop ``u = kv (z_k - z)`` on the same plant (22), bypassing the supervisor and
+        ignoring ``derivative`` and ``signum``: ``"kanayama"``, Kanayama et al.'s tracking
+        law (:class:`Kanayama`); ``"dixon"``, Dixon et al.'s unified tracking and
+        regulation controller, the paper's [9], with its oscillator ``z_d``
+        (:class:`Dixon`); ``"aicardi"``, Aicardi et al.'s polar posture stabiliser
+        (:class:`Aicardi`), which applies only to a reference that never moves
+        (:func:`polarsmc.laws.kanayama.applies`; :func:`~polarsmc.sim.simulate.simulate` refuses
+        other cases).
+    kanayama : Kanayama
+        Gains of Kanayama et al.'s law.
+    dixon : Dixon
+        Gains of Dixon et al.'s controller.
+    aicardi : Aicardi
+        Gains of Aicardi et al.'s stabiliser.
+    repaired : Repaired
+        ``k0`` of the repaired controller.
+    input_gain : tuple of float
+        Multiplies ``u`` in the plant, ``z_dot = z_r_dot + diag(input_gain) u - f``: what a
+        computed torque (19) built on a wrong ``H`` does (e.g. a mass error scales ``u1``).
+        A pair of numbers, both > 0; (1, 1) is the paper's exact model.
+    system : {"sampled", "continuous"}
+        ``"sampled"``: the controller is sampled every ``dt`` and held (a digital
+        controller; its verdicts depend on ``dt``).  ``"continuous"``: the law is
+        evaluated at every instant, as in Theorem 1, and the closed loop is integrated by
+        an adaptive Dormand-Prince 5(4) method with ``rtol``, ``atol`` and ``max_step``;
+        ``dt`` is then only the hold period of the disturbance and the grid of the
+        records.  The continuous system needs ``signum="sat"``: with the signum its
+        right-hand side is discontinuous (a Filippov system), which an adaptive
+        Runge-Kutta method does not solve.
+    rtol, atol : float
+        Relative and absolute tolerances of the continuous system's steps.
+    max_step : float
+        Largest step of the continuous system (s); it also bounds how late a switch of
+        the supervisor can be seen.
+    early_exit : float or None
+        If set, a run stops (status ``"ok"``) once its errors have stayed within
+        ``settle_distance`` and ``settle_heading`` for this long (s): for sweeps that only
+        need the verdict.  ``None`` (default) runs every case to the horizon.
+
+    Examples
+    --------
+    >>> Options(substeps=0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: substeps must be an integer >= 1 and <= 1000, got 0
+    """
+
+    dt: float = 1e-3
+    substeps: int = 1
+    derivative: str = "kinematic"
+    signum: str = "sat"
+    boundary_layer: float = 0.05
+    rho_eps: float = 0.01
+    origin: str = "joint"
+    det_tol: float = 1e-3
+    diverge_bound: float = 1e6
+    settle_distance: float = 0.05
+    settle_heading: float = 0.02
+    controller: str = "chwa"
+    kanayama: Kanayama = Kanayama()
+    dixon: Dixon = Dixon()
+    aicardi: Aicardi = Aicardi()
+    repaired: Repaired = Repaired()
+    input_gain: tuple = (1.0, 1.0)
+    system: str = "sampled"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    max_step: float = 0.01
+    early_exit: float | None = None
+
+    def __post_init__(self):
+        if self.early_exit is not None:
+            object.__setattr__(self, "early_exit", check_positive("early_exit",
+                                                                  self.early_exit))
+        _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
+                                                   "diverge_bound", "settle_distance",
+                                                   "settle_heading", "rtol", "atol",
+                                                   "max_step")})
+        object.__setattr__(self, "substeps", check_int("substeps", self.substeps, 1, MAX_SUBSTEPS))
+        raw = self.input_gain
+        if isinstance(raw, np.ndarray):
+            pair = raw.shape == (2,)
+        else:
+            pair = isinstance(raw, Sequence) and not isinstance(raw, (str, bytes)) and len(raw) == 2
+        if not pair:
+            raise ParameterError(f"input_gain must be a pair of numbers > 0, got {show(raw)}")
+        object.__setattr__(self, "input_gain", tuple(check_positive("input_gain", g) for g in raw))
+        for name, cls in (("kanayama", Kanayama), ("dixon", Dixon), ("aicardi", Aicardi),
+                          ("repaired", Repaired)):
+            if not isinstance(getattr(self, name), cls):
+                raise ParameterError(f"{name} must be a {cls.__name__}, "
+                                     f"got {show(getattr(self, name))}")
+        for name, allowed in (("derivative", DERIVATIVES), ("signum", SIGNUMS),
+                              ("origin", ORIGIN_RULES), ("controller", CONTROLLERS),
+                              ("system", SYSTEMS)):
+            check_choice(name, getattr(self, name), allowed)
+        if self.system == "continuous" and self.signum != "sat":
+            raise ParameterError("system='continuous' needs signum='sat': with the signum "
+                                 "the right-hand side is discontinuous; use the sampled "
+                                 "system for it")
+        if self.controller == "repaired" and not self.repaired.margin > self.det_tol:
+            raise ParameterError(
+                f"repaired k0 must keep 1 - sqrt(2) k0 > det_tol = {show(self.det_tol)} "
+                f"(else a run may stop 'singular'), got k0={show(self.repaired.k0)}")
+        if self.system == "continuous" and self.derivative == "backward":
+            raise ParameterError("derivative='backward' needs system='sampled': a backward "
+                                 "difference over one control period has no meaning in "
+                                 "the continuous system")

@@ -1,0 +1,224 @@
+"""Region-of-attraction maps: the robot started from every point of a grid around the
+reference's start, at several headings, and each run's outcome.
+
+The paper claims convergence from anywhere "except the small region around the origin".
+A map runs :func:`~polarsmc.studies.experiments.parallel_summary` over a grid of initial
+positions (a square of half-width ``half_width`` m centred on the reference's start) and
+headings, and tabulates the outcome of every run: converged (within
+:data:`~polarsmc.studies.experiments.CONVERGED` at the end), or failed by kind: ``diverged``,
+``singular``, ``stalled``, or ``not settled`` (finished, but not within tolerance).  It
+also records the sign of the determinant ``D`` at t = 0, the initial ``alpha = phi_c -
+theta_c`` and ``theta_e``, and the distances of the robot and of the reference from the
+origin, so that the failures can be located.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.case import Case
+from ..laws.sliding import determinant, g_vector, row_sign
+from ..base.enums import Mode, Signum
+from .experiments import CONVERGED, Tolerance, parallel_summary
+from ..model.kinematics import cartesian_to_polar, wrap_angle
+from ..sim.packing import law_gains
+from ..sim.params import Actuators, Disturbance, Gains, Options
+from ..model.reference import Posture, Reference
+from ..model.scenarios import scenario
+from ..laws.surfaces import switch, tracking_errors
+
+__all__ = ["MapSpec", "MAPS", "map_cases", "region_map", "map_verdict"]
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """A map: the reference, the square of initial positions and the horizon.
+
+    Parameters
+    ----------
+    name : str
+        Key in :data:`MAPS`.
+    reference : Reference
+        What every run tracks.
+    half_width : float
+        Half the side of the square of initial positions (m), centred on the reference's
+        start.
+    duration : float
+        Horizon of each run (s).
+    description : str
+        One line for tables.
+    """
+
+    name: str
+    reference: Reference
+    half_width: float
+    duration: float
+    description: str
+
+
+def _far_line() -> Reference:
+    # a line that passes 50 m from the origin, tangentially, at Scenario 1's speed
+    return Reference.constant(Posture(50.0, np.pi / 4, 3 * np.pi / 4), v=5.0, omega=0.0)
+
+
+#: The maps of the region-of-attraction chapter.
+MAPS = {
+    "line": MapSpec("line", scenario(1).reference, 30.0, 10.0,
+                    "Scenario 1's line (v_r = 5), starting 1 m from the origin"),
+    "far-line": MapSpec("far-line", _far_line(), 30.0, 10.0,
+                        "a line at Scenario 1's speed that stays 50 m from the origin"),
+    "circle": MapSpec("circle", scenario(4).reference, 30.0, 10.0,
+                      "Scenario 4's circle (v_r = -12, the N-surface)"),
+    "point": MapSpec("point", scenario(2).reference, 30.0, 15.0,
+                     "Scenario 2's fixed point (position, then heading control)"),
+}
+
+
+def map_cases(name: str, n: int = 50, headings: int = 4):
+    """The runs of map ``name``: ``n`` x ``n`` positions times ``headings`` headings.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MAPS`.
+    n : int
+        Grid points per side.
+    headings : int
+        Initial headings, equally spaced from 0.
+
+    Returns
+    -------
+    tuple
+        ``(spec, cases, grid)``: the :class:`MapSpec`, the list of Case and a DataFrame
+        of the initial ``x0, y0, theta0`` (one row per case).
+    """
+    import pandas as pd
+
+    spec = MAPS[name]
+    xr, yr, _ = spec.reference.start.cartesian()
+    side = np.linspace(-spec.half_width, spec.half_width, n)
+    rows, cases = [], []
+    for th in np.arange(headings) * (2 * np.pi / headings):
+        for dx in side:
+            for dy in side:
+                x0, y0 = xr + dx, yr + dy
+                rho, phi, _ = cartesian_to_polar(x0, y0, th)
+                cases.append(Case(spec.reference, Posture(rho, phi, th),
+                                  duration=spec.duration, label=f"{name}-{len(cases)}"))
+                rows.append((x0, y0, th))
+    return spec, cases, pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
+
+
+def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
+    """``D`` at t = 0 (robot at rest): the sign the chapter tests as a predictor."""
+    ref = case.reference
+    v_r, w_r = ref.v[0], ref.omega[0]
+    mode = Mode.REVERSE if v_r < 0 else Mode.POSITION
+    rho_e, phi_e, theta_e = tracking_errors(case.robot.rho, case.robot.phi, case.robot.theta,
+                                            ref.start.rho, ref.start.phi, ref.start.theta)
+    s_theta = (case.velocity[1] - w_r) + gains.k3 * theta_e
+    code = Signum.from_name(options.signum)
+    w = options.boundary_layer
+    g2 = g_vector(case.robot.phi - case.robot.theta, switch(rho_e, code, w),
+                  switch(phi_e, code, w), row_sign(mode))[1]
+    lg = law_gains(gains, options)
+    return determinant(lg.k0, s_theta, g2, lg.w_theta)
+
+
+def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | None = None,
+               gains: Gains | None = None, tolerance: Tolerance = CONVERGED, seed=0,
+               executor=None, chunk: int = 2000, cells=None, progress=None,
+               actuators: Actuators | None = None):
+    """Run map ``name`` and tabulate every run's outcome (no disturbance: the map is of
+    the closed loop itself).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MAPS`.
+    n : int
+        Grid points per side.
+    headings : int
+        Initial headings.
+    options : Options, optional
+        The system, step or tolerance, reading (default: the package's).
+    gains : Gains, optional
+        Default: the paper's.
+    tolerance : Tolerance
+        What counts as converged.
+    seed : int
+        Root seed (the map has no disturbance; kept for the interface).
+    executor : concurrent.futures.Executor, optional
+        Runs the chunks (see :func:`~polarsmc.studies.experiments.parallel_summary`).
+    chunk : int
+        Runs per task.
+    cells : array_like of int, optional
+        Run only these cells of the grid (indices into :func:`map_cases`'s order), e.g. a
+        random sample for a refinement check.
+    progress : callable, optional
+        Called with the number of runs finished after each chunk.
+    actuators : Actuators, optional
+        Bounds of the actuators (default none).
+
+    Returns
+    -------
+    DataFrame
+        One row per run (indexed by its cell): ``x0, y0, theta0``, ``rho0`` (robot from origin), ``rho_r0``
+        (reference from origin), ``alpha0``, ``theta_e0``, ``D0``, the summary columns, and
+        ``kind``: ``converged``, ``diverged``, ``singular``, ``stalled`` or
+        ``not settled``.
+    """
+    options = Options() if options is None else options
+    gains = Gains() if gains is None else gains
+    spec, cases, grid = map_cases(name, n, headings)
+    if cells is not None:
+        cells = np.asarray(cells, dtype=int)
+        cases = [cases[j] for j in cells]
+        grid = grid.iloc[cells]
+    summary = parallel_summary(cases, executor=executor, chunk=chunk, seed=seed,
+                               options=options, gains=gains, progress=progress,
+                               disturbance=Disturbance(kind="none"), actuators=actuators)
+    summary.index = grid.index
+    table = grid.join(summary.drop(columns=["run"]))
+    table["rho0"] = [c.robot.rho for c in cases]
+    table["rho_r0"] = spec.reference.start.rho
+    table["alpha0"] = wrap_angle(np.array([c.robot.phi - c.robot.theta for c in cases]))
+    table["theta_e0"] = [tracking_errors(0.0, 0.0, c.robot.theta, 0.0, 0.0,
+                                         spec.reference.start.theta)[2] for c in cases]
+    table["D0"] = [_initial_determinant(c, gains, options) for c in cases]
+    ok = tolerance.met(table)
+    table["kind"] = np.where(ok, "converged",
+                             np.where(table["status"] == "ok", "not settled", table["status"]))
+    return table
+
+
+def map_verdict(table, near: float = 5.0) -> dict:
+    """The numbers a map's verdict rests on.
+
+    Parameters
+    ----------
+    table : DataFrame
+        From :func:`region_map`.
+    near : float
+        What "near the origin" means for the robot's start (m).
+
+    Returns
+    -------
+    dict
+        ``runs``, ``converged`` (share), the count of each failure kind, the failure
+        share among robots starting within ``near`` m of the origin and beyond, and the
+        share of runs with ``D0 < 0`` among failures and among converged runs.
+    """
+    failed = table["kind"] != "converged"
+    close = table["rho0"] < near
+    out = {"runs": int(len(table)), "converged": float((~failed).mean())}
+    for kind in ("diverged", "singular", "stalled", "not settled"):
+        out[kind] = int((table["kind"] == kind).sum())
+    out["failed near the origin"] = float(failed[close].mean()) if close.any() else np.nan
+    out["failed farther out"] = float(failed[~close].mean()) if (~close).any() else np.nan
+    neg = table["D0"] < 0
+    out["D0 < 0 among failures"] = float(neg[failed].mean()) if failed.any() else np.nan
+    out["D0 < 0 among converged"] = float(neg[~failed].mean()) if (~failed).any() else np.nan
+    return out
