@@ -3,11 +3,13 @@
 much do they differ?  Signals and summary columns are compared by name, those that both
 trees record.
 
-Sixteen configurations: the six scenarios with the defaults, the exact reading, the
+Twenty-five configurations: the six scenarios with the defaults, the exact reading, the
 signum, both readings with signum, each origin rule, the Kanayama baseline, the literal
 (35), no N-surface, a model error with substeps, no and clipped disturbance, the
-continuous system with the paper's controller and with the baseline, Scenario 5 toward
-the origin over three seeds, and 100 random initial postures.  The other commit
+continuous system with the paper's controller and with the baseline, Dixon et al.'s and
+the repaired controller in both systems, Aicardi et al.'s on Scenario 2 in both, the
+worst-case disturbance, actuator bounds in both systems, Scenario 5 toward the origin
+over three seeds, and 100 random initial postures.  The other commit
 runs from a temporary git worktree in the same environment.
 """
 
@@ -49,10 +51,21 @@ runs = {
     "clipped": dict(disturbance=Disturbance(kind="clipped")),
     "continuous": dict(options=Options(system="continuous")),
     "continuous_kanayama": dict(options=Options(system="continuous", controller="kanayama")),
+    "dixon": dict(options=Options(controller="dixon")),
+    "continuous_dixon": dict(options=Options(system="continuous", controller="dixon")),
+    "repaired": dict(options=Options(controller="repaired")),
+    "continuous_repaired": dict(options=Options(system="continuous", controller="repaired")),
+    "worst": dict(disturbance=Disturbance(kind="worst")),
+    "limited": dict(actuators=P.Actuators(speed=1.0, turn_rate=2.0, torque=5.0)),
+    "continuous_limited": dict(options=Options(system="continuous"),
+                               actuators=P.Actuators(speed=1.0, turn_rate=2.0, torque=5.0)),
 }
 for name, kw in runs.items():
     kw.setdefault("seed", 0)
     keep(name, simulate(six, record_interval=0.01, **kw))
+for system in ("sampled", "continuous"):
+    keep(f"aicardi_{system}", simulate(scenario(2), seed=0, record_interval=0.01,
+                                       options=Options(controller="aicardi", system=system)))
 keep("toward_origin", simulate([P.scenario5_toward_origin()] * 3, seed=[1, 2, 3],
                                record_interval=0.01))
 rng = np.random.default_rng(2004)

@@ -31,7 +31,7 @@ def _within(x, bound):
 
 def _applies(controller):
     """The six scenarios the controller applies to (Aicardi's: the fixed point only)."""
-    from polarsmc.laws.kanayama import applies
+    from polarsmc.sim.registry import applies
 
     return [c for c in scenarios() if applies(controller, c)]
 

@@ -11,9 +11,12 @@ from hypothesis import strategies as st
 
 from polarsmc import (Case, Disturbance, Options, ParameterError, Posture, Reference,
                       scenario, scenarios, simulate)
+from polarsmc.laws import aicardi, dixon, kanayama
 from polarsmc.laws.aicardi import AICARDI_E_MIN, aicardi_errors, aicardi_law, sinc
-from polarsmc.laws.kanayama import aicardi_control, applies, dixon_control, velocity_loop
-from polarsmc.laws.dixon import dixon_errors, dixon_law, dixon_radius, dixon_start, oscillator_rate
+from polarsmc.laws.kanayama import velocity_loop
+from polarsmc.laws.dixon import (DixonLaw, dixon_errors, dixon_law, dixon_radius, dixon_start,
+                                 oscillator_rate)
+from polarsmc.sim.registry import applies
 from polarsmc.outputs.cli import main
 from polarsmc.studies.experiments import CONVERGED
 from polarsmc.sim.packing import kernel_options
@@ -57,7 +60,8 @@ def test_aicardi_control_closes_the_velocity_loop_on_the_law():
     # the goal at the origin, heading 0; the robot at e = 2 in the direction theta = 0.5
     # from it, heading theta - alpha with alpha = pi/4
     x, y = -2 * math.cos(0.5), -2 * math.sin(0.5)
-    u1, u2 = aicardi_control(x, y, 0.5 - math.pi / 4, 0.3, -0.2, 0.0, 0.0, 0.0, opt)
+    u1, u2, _ = aicardi.control(x, y, 0.5 - math.pi / 4, 0.3, -0.2, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                0.0, 0.0, 0.0, 0.0, opt.law)
     assert u1 == pytest.approx(10 * (math.sqrt(2) - 0.3), rel=1e-12)
     assert u2 == pytest.approx(10 * (math.pi / 2 + 0.5 + 1.5 / math.pi + 0.2), rel=1e-12)
 
@@ -88,7 +92,7 @@ def test_dixon_law_at_a_point_worked_by_hand():
     f = -2 sin 0.5 = -0.958851, a = (1 + f) / 4 = 0.010287, Omega1 = 2 - 0.25 + a =
     1.760287; mu1 = -2 a - 2 (0.5) = -1.020575, mu2 = 2 Omega1 + 2 = 5.520575,
     beta = a + Omega1 = 1.770575."""
-    opt = _opt(dixon=Dixon(k1=1.0, k2=2.0, alpha1=0.5, eps1=1.0))
+    opt = DixonLaw(*dixon.pack(Dixon(k1=1.0, k2=2.0, alpha1=0.5, eps1=1.0)))
     mu1, mu2, beta = dixon_law(1.0, 0.5, -1.0, 0.0, 2.0, 1.0, 0.0, 1.0, 0.0, opt)
     a = (1.0 - 2.0 * math.sin(0.5)) / 4.0
     assert a == pytest.approx(0.010287, abs=1e-6)
@@ -132,7 +136,7 @@ def test_dixon_lyapunov_derivative_is_minus_k1_w2_minus_k2_ztilde2(x, y, th, x_r
     """With the commanded velocities applied exactly, V = (w^2 + |z_d - z|^2) / 2 has
     V_dot = -k1 w^2 - k2 |z_d - z|^2: the check of the reconstructed equations."""
     gains = Dixon(k1=1.3, k2=0.7, alpha1=0.4, eps1=0.3)
-    opt = _opt(controller="dixon", dixon=gains)
+    opt = DixonLaw(*dixon.pack(gains))
     alpha0 = 1.5
     delta = dixon_radius(t, alpha0, opt)[0]
     zd = delta * np.array([math.cos(phase), math.sin(phase)])
@@ -336,20 +340,22 @@ def test_options_check_the_gains_type(field, value):
 
 def test_kernel_options_take_the_velocity_loop_of_the_controller_in_use():
     o = Options(controller="dixon", dixon=Dixon(kv=123.0), aicardi=Aicardi(kv=7.0))
-    assert kernel_options(o).kv == 123.0
-    assert kernel_options(Options(controller="aicardi", aicardi=Aicardi(kv=7.0))).kv == 7.0
-    assert kernel_options(Options()).kv == Options().kanayama.kv
+    assert dixon.unpack(kernel_options(o).law).kv == 123.0
+    o = Options(controller="aicardi", aicardi=Aicardi(kv=7.0))
+    assert aicardi.unpack(kernel_options(o).law).kv == 7.0
+    o = Options(controller="kanayama", dixon=Dixon(kv=123.0))
+    assert kanayama.unpack(kernel_options(o).law).kv == Options().kanayama.kv
 
 
 def test_dixon_control_in_the_compiled_loop_matches_the_functions():
-    """The loop's first sample is dixon_control at the case's start."""
+    """The loop's first sample is the law of polarsmc.laws.dixon at the case's start."""
     case = scenario(3)
     r = simulate(case, options=Options(controller="dixon"), duration=0.01,
                  record_interval=0.001, disturbance=NO_DIST)
     zd1, zd2, alpha0 = dixon_start(case, Dixon())
-    u1, u2, _ = dixon_control(*case.robot.cartesian(), 0.0, 0.0,
+    u1, u2, _ = dixon.control(*case.robot.cartesian(), 0.0, 0.0,
                               *case.reference.start.cartesian(), 5.0, -0.1, zd1, zd2, alpha0,
-                              0.0, _opt(controller="dixon"))
+                              0.0, _opt(controller="dixon").law)
     assert (r["u1"][0, 0], r["u2"][0, 0]) == (u1, u2)
 
 

@@ -8,7 +8,7 @@ import pytest
 from numpydoc.docscrape import NumpyDocString
 
 import polarsmc
-from polarsmc.sim import actuators, disturbance, metrics, packing, params, plant
+from polarsmc.sim import actuators, disturbance, metrics, packing, params, plant, registry
 from polarsmc.laws import aicardi, dixon, kanayama, sliding, surfaces
 from polarsmc.model import dynamics, kinematics, reference
 from polarsmc.studies import experiments, regions
@@ -29,8 +29,8 @@ PUBLIC_FUNCTIONS = [
     sliding.next_mode, sliding.position_law, sliding.worst_disturbance,
     reference.reference_accelerations, reference.reference_step,
     kanayama.robot_frame_errors, kanayama.kanayama_control, kanayama.velocity_loop,
-    kanayama.dixon_control, kanayama.aicardi_control, kanayama.baseline_control,
-    kanayama.applies, dixon.dixon_errors, dixon.dixon_radius, dixon.dixon_law,
+    kanayama.control, dixon.control, aicardi.control, aicardi.applies,
+    registry.applies, registry.spec, dixon.dixon_errors, dixon.dixon_radius, dixon.dixon_law,
     dixon.oscillator_rate, dixon.oscillator_step, dixon.dixon_start, aicardi.aicardi_errors,
     aicardi.sinc, aicardi.aicardi_law,
     actuators.torques, actuators.input_from_torques, actuators.clamp, actuators.bounded_rate,

@@ -152,7 +152,7 @@ def test_kanayama_law_in_the_robot_frame(x):
     assert np.cos(e_th) == pytest.approx(np.cos(tr - tc), abs=1e-12)
     kg = Kanayama(kx=1.5, ky=0.7, kth=2.5, kv=8.0)
     opt = kernel_options(Options(controller="kanayama", kanayama=kg))
-    u1, u2 = kanayama_control(xc, yc, tc, v, w, xr, yr, tr, vr, wr, opt)
+    u1, u2 = kanayama_control(xc, yc, tc, v, w, xr, yr, tr, vr, wr, opt.law)
     v_k = vr * np.cos(tr - tc) + kg.kx * e_xy[0]
     w_k = wr + vr * (kg.ky * e_xy[1] + kg.kth * np.sin(tr - tc))
     np.testing.assert_allclose((u1, u2), (kg.kv * (v_k - v), kg.kv * (w_k - w)),

@@ -15,19 +15,43 @@ with ``sin(alpha) / alpha`` evaluated safely (:func:`sinc`); with it
 ``V = (e^2 + alpha^2 + h theta^2) / 2`` has ``V_dot = -gamma cos^2(alpha) e^2 - k alpha^2``
 (checked in ``tests/test_baselines.py``).  The robot may drive backwards (``v < 0`` for
 ``|alpha| > pi/2``).  It stabilises a fixed posture only:
-:func:`polarsmc.laws.kanayama.applies` says so; :func:`polarsmc.laws.kanayama.aicardi_control`
-closes the velocity loop on it.
+:func:`polarsmc.sim.registry.applies` says so; :func:`control` closes the velocity loop
+on it.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from numba import njit
 
+from .kanayama import velocity_loop
 from ..model.kinematics import wrap_angle
 
-__all__ = ["AICARDI_E_MIN", "aicardi_errors", "sinc", "aicardi_law"]
+__all__ = ["AICARDI_E_MIN", "AicardiLaw", "pack", "unpack", "aicardi_errors", "sinc",
+           "aicardi_law", "control", "applies"]
+
+
+class AicardiLaw(NamedTuple):
+    """The gains as the compiled law reads them (:func:`unpack`)."""
+
+    gamma: float
+    k: float
+    h: float
+    kv: float
+
+
+def pack(gains) -> tuple:
+    """The gains record (:class:`~polarsmc.sim.params.Aicardi`) as the floats of
+    ``KernelOptions.law``, in :class:`AicardiLaw`'s order."""
+    return (gains.gamma, gains.k, gains.h, gains.kv)
+
+
+@njit(cache=True, inline="always")
+def unpack(law):
+    """``KernelOptions.law`` as an :class:`AicardiLaw`."""
+    return AicardiLaw(law[0], law[1], law[2], law[3])
 
 #: Distance to the goal (m) below which Aicardi et al.'s goal direction is taken as the
 #: goal's heading (:func:`aicardi_errors`).
@@ -131,3 +155,53 @@ def aicardi_law(e, alpha, theta_a, gamma, k, h):
     v = gamma * c * e
     omega = k * alpha + gamma * c * sinc(alpha) * (alpha + h * theta_a)
     return v, omega
+
+
+@njit(cache=True)
+def control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, xc1, xc2, pc1, t, law):
+    """Velocity-level input of Aicardi et al.'s stabiliser (:func:`aicardi_law`) with the
+    velocity loop ``u = kv (z_k - z)``, in the registry's common arguments.
+
+    Parameters
+    ----------
+    x, y, theta, v, omega : float
+        Robot posture and velocities.
+    x_r, y_r, theta_r : float
+        Goal posture (the reference, which must not move).
+    v_r, omega_r : float
+        Reference velocities (zero where the law applies; unused).
+    xc1, xc2, pc1 : float
+        The controller's state and constant (it carries none; unused).
+    t : float
+        Time (s; unused).
+    law : ndarray of float
+        ``KernelOptions.law`` (:func:`pack`).
+
+    Returns
+    -------
+    tuple of float
+        ``(u1, u2, 0.0)``.
+    """
+    g = unpack(law)
+    e, alpha, theta_a = aicardi_errors(x, y, theta, x_r, y_r, theta_r)
+    v_k, omega_k = aicardi_law(e, alpha, theta_a, g.gamma, g.k, g.h)
+    u1, u2 = velocity_loop(v_k, omega_k, v, omega, g.kv)
+    return u1, u2, 0.0
+
+
+def applies(case) -> bool:
+    """Whether the law is defined for ``case``: it stabilises a posture, so only a
+    reference that never moves (``v_r = omega_r = 0`` in every segment; Scenario 2 of
+    Table II).
+
+    Parameters
+    ----------
+    case : Case
+        The run.
+
+    Returns
+    -------
+    bool
+    """
+    ref = case.reference
+    return all(v == 0.0 for v in ref.v) and all(w == 0.0 for w in ref.omega)

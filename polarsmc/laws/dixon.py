@@ -56,11 +56,38 @@ the continuous system it is integrated with the plant by the adaptive solver
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
-__all__ = ["dixon_errors", "dixon_radius", "dixon_law", "oscillator_rate", "oscillator_step",
-           "dixon_start"]
+from .kanayama import velocity_loop
+
+__all__ = ["DixonLaw", "pack", "unpack", "dixon_errors", "dixon_radius", "dixon_law",
+           "control", "oscillator_rate", "oscillator_step", "state_rate", "state_step",
+           "state_project", "dixon_start"]
+
+
+class DixonLaw(NamedTuple):
+    """The gains as the compiled law reads them (:func:`unpack`)."""
+
+    k1: float
+    k2: float
+    alpha1: float
+    eps1: float
+    kv: float
+
+
+def pack(gains) -> tuple:
+    """The gains record (:class:`~polarsmc.sim.params.Dixon`) as the floats of
+    ``KernelOptions.law``, in :class:`DixonLaw`'s order."""
+    return (gains.k1, gains.k2, gains.alpha1, gains.eps1, gains.kv)
+
+
+@njit(cache=True, inline="always")
+def unpack(law):
+    """``KernelOptions.law`` as a :class:`DixonLaw`."""
+    return DixonLaw(law[0], law[1], law[2], law[3], law[4])
 
 
 @njit(cache=True)
@@ -100,7 +127,7 @@ def dixon_errors(x, y, theta, x_r, y_r, theta_r):
 
 
 @njit(cache=True)
-def dixon_radius(t, alpha0, opt):
+def dixon_radius(t, alpha0, p):
     """The oscillator's radius ``delta_d = alpha0 exp(-alpha1 t) + eps1`` and its rate.
 
     Parameters
@@ -109,20 +136,20 @@ def dixon_radius(t, alpha0, opt):
         Time (s).
     alpha0 : float
         The run's ``alpha0`` (:func:`dixon_start`).
-    opt : KernelOptions
-        Uses ``dixon_alpha1, dixon_eps1``.
+    p : DixonLaw
+        Uses ``alpha1, eps1``.
 
     Returns
     -------
     tuple of float
         ``(delta_d, delta_d_dot)``.
     """
-    decay = alpha0 * math.exp(-opt.dixon_alpha1 * t)
-    return decay + opt.dixon_eps1, -opt.dixon_alpha1 * decay
+    decay = alpha0 * math.exp(-p.alpha1 * t)
+    return decay + p.eps1, -p.alpha1 * decay
 
 
 @njit(cache=True)
-def dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, opt):
+def dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, p):
     """Dixon et al.'s auxiliary input ``mu = Omega1 z_d + a J z_d - k2 z`` and the
     oscillator's rotation rate ``beta = a + w Omega1``.
 
@@ -141,8 +168,8 @@ def dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, opt):
         Time (s), for ``delta_d``.
     v_r, omega_r : float
         Reference velocities.
-    opt : KernelOptions
-        Uses the ``dixon_*`` gains.
+    p : DixonLaw
+        The gains.
 
     Returns
     -------
@@ -154,23 +181,21 @@ def dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, opt):
     At rest on the reference with the oscillator at ``(delta_d, 0)``, the law pulls ``z``
     toward ``z_d`` at the rate ``k2 + delta_d_dot / delta_d``:
 
-    >>> from polarsmc.sim.packing import kernel_options
-    >>> from polarsmc.sim.params import Dixon, Options
-    >>> opt = kernel_options(Options(dixon=Dixon(k1=1, k2=2, alpha1=0.5, eps1=1)))
-    >>> dixon_law(0.0, 0.0, 0.0, 2.0, 0.0, 1.0, 0.0, 0.0, 0.0, opt)
+    >>> p = DixonLaw(k1=1.0, k2=2.0, alpha1=0.5, eps1=1.0, kv=10.0)
+    >>> dixon_law(0.0, 0.0, 0.0, 2.0, 0.0, 1.0, 0.0, 0.0, 0.0, p)
     (3.5, 0.0, 0.0)
     """
-    delta, delta_dot = dixon_radius(t, alpha0, opt)
+    delta, delta_dot = dixon_radius(t, alpha0, p)
     f = 2.0 * (omega_r * z2 - v_r * math.sin(z1))
-    a = (opt.dixon_k1 * w + f) / (delta * delta)
-    omega_1 = opt.dixon_k2 + delta_dot / delta + w * a
-    mu1 = omega_1 * zd1 - a * zd2 - opt.dixon_k2 * z1
-    mu2 = omega_1 * zd2 + a * zd1 - opt.dixon_k2 * z2
+    a = (p.k1 * w + f) / (delta * delta)
+    omega_1 = p.k2 + delta_dot / delta + w * a
+    mu1 = omega_1 * zd1 - a * zd2 - p.k2 * z1
+    mu2 = omega_1 * zd2 + a * zd1 - p.k2 * z2
     return mu1, mu2, a + w * omega_1
 
 
 @njit(cache=True)
-def oscillator_rate(zd1, zd2, alpha0, beta, t, opt):
+def oscillator_rate(zd1, zd2, alpha0, beta, t, p):
     """``z_d_dot = (delta_d_dot / delta_d) z_d + beta J z_d``: the oscillator of Dixon et
     al.'s controller, which keeps ``|z_d| = delta_d``.
 
@@ -184,21 +209,21 @@ def oscillator_rate(zd1, zd2, alpha0, beta, t, opt):
         Its rotation rate (:func:`dixon_law`).
     t : float
         Time (s).
-    opt : KernelOptions
-        Uses the ``dixon_*`` gains.
+    p : DixonLaw
+        The gains.
 
     Returns
     -------
     tuple of float
         ``(zd1_dot, zd2_dot)``.
     """
-    delta, delta_dot = dixon_radius(t, alpha0, opt)
+    delta, delta_dot = dixon_radius(t, alpha0, p)
     radial = delta_dot / delta
     return radial * zd1 - beta * zd2, radial * zd2 + beta * zd1
 
 
 @njit(cache=True)
-def oscillator_step(zd1, zd2, alpha0, beta, t, dt, opt):
+def oscillator_step(zd1, zd2, alpha0, beta, t, dt, p):
     """:func:`oscillator_rate` over ``[t, t + dt]`` with ``beta`` held (the sampled
     controller): rotation by ``beta dt``, radius ``delta_d(t + dt)``, exactly.
 
@@ -212,18 +237,74 @@ def oscillator_step(zd1, zd2, alpha0, beta, t, dt, opt):
         Rotation rate held over the period.
     t, dt : float
         Start and length of the period (s).
-    opt : KernelOptions
-        Uses the ``dixon_*`` gains.
+    p : DixonLaw
+        The gains.
 
     Returns
     -------
     tuple of float
         ``(zd1, zd2)`` at ``t + dt``.
     """
-    scale = dixon_radius(t + dt, alpha0, opt)[0] / dixon_radius(t, alpha0, opt)[0]
+    scale = dixon_radius(t + dt, alpha0, p)[0] / dixon_radius(t, alpha0, p)[0]
     c = math.cos(beta * dt)
     s = math.sin(beta * dt)
     return scale * (c * zd1 - s * zd2), scale * (s * zd1 + c * zd2)
+
+
+@njit(cache=True)
+def control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, zd1, zd2, alpha0, t,
+            law):
+    """Velocity-level input of Dixon et al.'s controller and the oscillator's rotation rate.
+
+    ``omega_k = omega_r + mu1``, ``v_k = v_r cos z1 + mu2 + omega_k p``
+    (:func:`dixon_law`), ``u = kv (z_k - z)``.
+
+    Parameters
+    ----------
+    x, y, theta, v, omega : float
+        Robot posture and velocities.
+    x_r, y_r, theta_r, v_r, omega_r : float
+        Reference posture and velocities.
+    zd1, zd2 : float
+        The oscillator ``z_d`` (the controller's state).
+    alpha0 : float
+        The run's ``alpha0`` (its constant).
+    t : float
+        Time (s).
+    law : ndarray of float
+        ``KernelOptions.law`` (:func:`pack`).
+
+    Returns
+    -------
+    tuple of float
+        ``(u1, u2, beta)``.
+    """
+    g = unpack(law)
+    w, z1, z2, p = dixon_errors(x, y, theta, x_r, y_r, theta_r)
+    mu1, mu2, beta = dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, g)
+    omega_k = omega_r + mu1
+    v_k = v_r * np.cos(z1) + mu2 + omega_k * p
+    u1, u2 = velocity_loop(v_k, omega_k, v, omega, g.kv)
+    return u1, u2, beta
+
+
+@njit(cache=True, inline="always")
+def state_rate(zd1, zd2, alpha0, beta, t, law):
+    """The continuous system's rate of the controller's state: :func:`oscillator_rate`."""
+    return oscillator_rate(zd1, zd2, alpha0, beta, t, unpack(law))
+
+
+@njit(cache=True, inline="always")
+def state_step(zd1, zd2, alpha0, beta, t, dt, law):
+    """The sampled controller's state one period on: :func:`oscillator_step`."""
+    return oscillator_step(zd1, zd2, alpha0, beta, t, dt, unpack(law))
+
+
+@njit(cache=True, inline="always")
+def state_project(zd1, zd2, alpha0, t, law):
+    """The continuous system's state after a step, put back on its radius ``delta_d``."""
+    scale = dixon_radius(t, alpha0, unpack(law))[0] / math.hypot(zd1, zd2)
+    return scale * zd1, scale * zd2
 
 
 def dixon_start(case, gains) -> tuple[float, float, float]:

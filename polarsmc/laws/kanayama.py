@@ -1,20 +1,21 @@
-"""The controllers the paper is compared with, each a kinematic law with a velocity loop.
+"""Kanayama et al.'s tracking law, and the velocity loop every comparison controller shares.
 
-Every comparison controller computes the velocities ``z_k = (v_k, omega_k)`` a kinematic
-law asks for and drives the velocity-level plant (22) to them with one first-order loop,
-``u = kv (z_k - z)`` (:func:`velocity_loop`), so that all controllers drive the same plant
-with the same inputs, disturbance and step.  They bypass Table I's supervisor
-(``Mode.BASELINE``) and are selected by ``Options(controller=...)``; the loop calls
-:func:`baseline_control`.
+The controllers the paper is compared with are each a kinematic law with a velocity loop:
+they compute the velocities ``z_k = (v_k, omega_k)`` the kinematic law asks for and drive
+the velocity-level plant (22) to them with one first-order loop, ``u = kv (z_k - z)``
+(:func:`velocity_loop`), so that all controllers drive the same plant with the same
+inputs, disturbance and step.  They bypass Table I's supervisor (``Mode.BASELINE``), are
+selected by ``Options(controller=...)`` and are plugged into the loops by their entries
+in :data:`polarsmc.sim.registry.REGISTRY`.
 
 * ``"kanayama"``: the tracking law of :cite:t:`kanayama1990` with the errors in the
   robot's frame (:func:`robot_frame_errors`), ``v_k = v_r cos e_theta + kx e_x``,
   ``omega_k = omega_r + v_r (ky e_y + kth sin e_theta)`` (:func:`kanayama_control`).
 * ``"dixon"``: Dixon et al.'s unified tracking and regulation controller with its
-  oscillator ``z_d``, the paper's [9] (:mod:`polarsmc.laws.dixon`, :func:`dixon_control`).
-* ``"aicardi"``: Aicardi et al.'s polar posture stabiliser (:mod:`polarsmc.laws.aicardi`,
-  :func:`aicardi_control`); it applies only to a reference that never moves
-  (:func:`applies`).
+  oscillator ``z_d``, the paper's [9] (:mod:`polarsmc.laws.dixon`).
+* ``"aicardi"``: Aicardi et al.'s polar posture stabiliser (:mod:`polarsmc.laws.aicardi`); it
+  applies only to a reference that never moves
+  (:func:`polarsmc.sim.registry.applies`).
 
 Gains: one rule per controller, the paper's controller keeping its defaults.  As the book
 does for Kanayama's law, a one-parameter family is scaled by ``lambda`` until the settling
@@ -42,13 +43,33 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .aicardi import aicardi_errors, aicardi_law
-from .dixon import dixon_errors, dixon_law
-from ..base.enums import Controller
+from typing import NamedTuple
+
 from ..model.kinematics import wrap_angle
 
-__all__ = ["robot_frame_errors", "velocity_loop", "kanayama_control", "dixon_control",
-           "aicardi_control", "baseline_control", "applies"]
+__all__ = ["KanayamaLaw", "pack", "unpack", "robot_frame_errors", "velocity_loop",
+           "kanayama_control", "control"]
+
+
+class KanayamaLaw(NamedTuple):
+    """The gains as the compiled law reads them (:func:`unpack`)."""
+
+    kx: float
+    ky: float
+    kth: float
+    kv: float
+
+
+def pack(gains) -> tuple:
+    """The gains record (:class:`~polarsmc.sim.params.Kanayama`) as the floats of
+    ``KernelOptions.law``, in :class:`KanayamaLaw`'s order."""
+    return (gains.kx, gains.ky, gains.kth, gains.kv)
+
+
+@njit(cache=True, inline="always")
+def unpack(law):
+    """``KernelOptions.law`` as a :class:`KanayamaLaw`."""
+    return KanayamaLaw(law[0], law[1], law[2], law[3])
 
 
 @njit(cache=True)
@@ -107,7 +128,7 @@ def velocity_loop(v_k, omega_k, v, omega, kv):
 
 
 @njit(cache=True)
-def kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, opt):
+def kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law):
     """Velocity-level input ``(u1, u2)`` of Kanayama et al.'s law.
 
     ``v_k = v_r cos e_theta + kx e_x``, ``omega_k = omega_r + v_r (ky e_y + kth sin e_theta)``,
@@ -119,27 +140,26 @@ def kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, opt
         Robot posture and velocities.
     x_r, y_r, theta_r, v_r, omega_r : float
         Reference posture and velocities.
-    opt : KernelOptions
-        Uses ``kx, ky, kth, kv``.
+    law : ndarray of float
+        ``KernelOptions.law``: ``kx, ky, kth, kv`` (:func:`pack`).
 
     Returns
     -------
     tuple of float
         ``(u1, u2)``.
     """
+    g = unpack(law)
     e_x, e_y, e_theta = robot_frame_errors(x, y, theta, x_r, y_r, theta_r)
-    v_k = v_r * np.cos(e_theta) + opt.kx * e_x
-    omega_k = omega_r + v_r * (opt.ky * e_y + opt.kth * np.sin(e_theta))
-    return velocity_loop(v_k, omega_k, v, omega, opt.kv)
+    v_k = v_r * np.cos(e_theta) + g.kx * e_x
+    omega_k = omega_r + v_r * (g.ky * e_y + g.kth * np.sin(e_theta))
+    return velocity_loop(v_k, omega_k, v, omega, g.kv)
 
 
 @njit(cache=True)
-def dixon_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, zd1, zd2, alpha0,
-                  t, opt):
-    """Velocity-level input of Dixon et al.'s controller and the oscillator's rotation rate.
-
-    ``omega_k = omega_r + mu1``, ``v_k = v_r cos z1 + mu2 + omega_k p``
-    (:func:`~polarsmc.laws.dixon.dixon_law`), ``u = kv (z_k - z)``.
+def control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, xc1, xc2, pc1, t, law):
+    """:func:`kanayama_control` with the registry's common arguments
+    (:mod:`polarsmc.sim.registry`): it carries no state, so ``xc1, xc2, pc1, t`` are
+    unused.
 
     Parameters
     ----------
@@ -147,119 +167,17 @@ def dixon_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, zd1, z
         Robot posture and velocities.
     x_r, y_r, theta_r, v_r, omega_r : float
         Reference posture and velocities.
-    zd1, zd2 : float
-        The oscillator ``z_d``.
-    alpha0 : float
-        The run's ``alpha0``.
+    xc1, xc2, pc1 : float
+        The controller's state and constant (unused).
     t : float
-        Time (s).
-    opt : KernelOptions
-        Uses the ``dixon_*`` gains and ``kv``.
+        Time (s; unused).
+    law : ndarray of float
+        ``KernelOptions.law`` (:func:`pack`).
 
     Returns
     -------
     tuple of float
-        ``(u1, u2, beta)``.
+        ``(u1, u2, 0.0)``.
     """
-    w, z1, z2, p = dixon_errors(x, y, theta, x_r, y_r, theta_r)
-    mu1, mu2, beta = dixon_law(w, z1, z2, zd1, zd2, alpha0, t, v_r, omega_r, opt)
-    omega_k = omega_r + mu1
-    v_k = v_r * np.cos(z1) + mu2 + omega_k * p
-    u1, u2 = velocity_loop(v_k, omega_k, v, omega, opt.kv)
-    return u1, u2, beta
-
-
-@njit(cache=True)
-def aicardi_control(x, y, theta, v, omega, x_r, y_r, theta_r, opt):
-    """Velocity-level input of Aicardi et al.'s stabiliser
-    (:func:`~polarsmc.laws.aicardi.aicardi_law`) with the
-    velocity loop ``u = kv (z_k - z)``.
-
-    Parameters
-    ----------
-    x, y, theta, v, omega : float
-        Robot posture and velocities.
-    x_r, y_r, theta_r : float
-        Goal posture (the reference, which must not move).
-    opt : KernelOptions
-        Uses ``aicardi_gamma, aicardi_k, aicardi_h, kv``.
-
-    Returns
-    -------
-    tuple of float
-        ``(u1, u2)``.
-    """
-    e, alpha, theta_a = aicardi_errors(x, y, theta, x_r, y_r, theta_r)
-    v_k, omega_k = aicardi_law(e, alpha, theta_a, opt.aicardi_gamma, opt.aicardi_k,
-                               opt.aicardi_h)
-    return velocity_loop(v_k, omega_k, v, omega, opt.kv)
-
-
-# ------------------------------------------------------------------ the loop's entry
-
-
-@njit(cache=True)
-def baseline_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, zd1, zd2,
-                     alpha0, t, opt):
-    """The input of the comparison controller ``opt.controller``.
-
-    Parameters
-    ----------
-    x, y, theta, v, omega : float
-        Robot posture and velocities.
-    x_r, y_r, theta_r, v_r, omega_r : float
-        Reference posture and velocities.
-    zd1, zd2 : float
-        Dixon et al.'s oscillator (unused by the others).
-    alpha0 : float
-        Its ``alpha0``.
-    t : float
-        Time (s).
-    opt : KernelOptions
-        Uses ``controller`` and that controller's gains.
-
-    Returns
-    -------
-    tuple of float
-        ``(u1, u2, beta)``; ``beta``, the oscillator's rotation rate, is 0 but for Dixon
-        et al.'s controller.
-    """
-    if opt.controller == Controller.DIXON:
-        return dixon_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, zd1,
-                             zd2, alpha0, t, opt)
-    if opt.controller == Controller.AICARDI:
-        u1, u2 = aicardi_control(x, y, theta, v, omega, x_r, y_r, theta_r, opt)
-        return u1, u2, 0.0
-    u1, u2 = kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, opt)
+    u1, u2 = kanayama_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law)
     return u1, u2, 0.0
-
-
-def applies(controller: str, case) -> bool:
-    """Whether ``controller`` is defined for ``case``.
-
-    Aicardi et al.'s law stabilises a posture: it applies only to a reference that never
-    moves (``v_r = omega_r = 0`` in every segment; Scenario 2 of Table II).  The other
-    controllers apply to every case (whether they converge there is another matter: no
-    smooth time-invariant law, Kanayama et al.'s included, stabilises a posture).
-
-    Parameters
-    ----------
-    controller : str
-        One of :data:`polarsmc.sim.params.CONTROLLERS`.
-    case : Case
-        The run.
-
-    Returns
-    -------
-    bool
-
-    Examples
-    --------
-    >>> from polarsmc import scenario
-    >>> applies("aicardi", scenario(2)), applies("aicardi", scenario(1))
-    (True, False)
-    """
-    if controller != "aicardi":
-        return True
-    ref = case.reference
-    return all(v == 0.0 for v in ref.v) and all(w == 0.0 for w in ref.omega)

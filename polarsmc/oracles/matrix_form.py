@@ -20,6 +20,7 @@ from ..base.enums import Derivative, Signum
 from ..model.kinematics import M_dot, M_matrix, N_dot, N_matrix, polar_rates, wrap_angle
 from ..sim.packing import law_gains
 from ..sim.params import Options
+from ..sim.registry import spec
 from ..model.reference import reference_accelerations, reference_rates
 from ..laws.surfaces import abs_smooth, switch, switch_rate
 
@@ -135,7 +136,7 @@ def position_law(q_c, z_c, q_r, z_r, gains, options=Options(), kind="M"):
     r = (Mc_dot @ (qr_dot - K * e) + Mc @ (qr_ddot - K * e_dot)
          - (Mr_dot @ qr_dot + Mr @ qr_ddot) - bracket_kin
          - Q * s - P * _switch(s, signum, width))
-    if (options.controller != "repaired"
+    if (not spec(options.controller).exact
             and Derivative.from_name(options.derivative) == Derivative.KINEMATIC):
         return r, s, 1.0
     A = np.eye(2) + k0 * h_dash * np.outer(g, [0.0, 1.0])

@@ -197,7 +197,7 @@ def _parser() -> _Parser:
 
 
 def _cases(args):
-    from ..laws.kanayama import applies
+    from ..sim.registry import applies
     from ..model.reference import Posture, Reference
     from ..model.scenarios import scenario, scenarios
     from ..model.case import Case
@@ -384,7 +384,7 @@ def _sweep(args) -> int:
                       controller=args.controller, repaired=Repaired(k0=args.repaired_k0,
                                         smooth_width=args.repaired_smooth_width))
     actuators = _actuators(args)
-    from ..laws.kanayama import applies
+    from ..sim.registry import applies
     from ..model.case import Case
     from ..studies.regions import MAPS
 

@@ -22,12 +22,12 @@ import numpy as np
 from numba import njit, prange
 
 from .actuators import actuate, bounded_rate, clamp
-from ..laws.dixon import dixon_radius, oscillator_rate
-from ..base.enums import Controller, Status
+from ..base.enums import Status
 from ..model.kinematics import cartesian_rates, wrap_angle
 from .sampled import _control, _finite_and_bounded, _input_fails, _instant, _law_gains, \
     _settled_long_enough, _stop, _tally
 from .plant import DOPRI5, embedded_rk
+from .registry import state_project, state_rate
 from ..model.reference import reference_step
 
 __all__ = ["closed_loop_rhs", "run_continuous_block"]
@@ -60,27 +60,27 @@ def closed_loop_rhs(t, y, args, k, i):
     as the actuators deliver it (:func:`~polarsmc.sim.actuators.actuate`; with bounds on
     ``|v|``, ``|omega|`` a saturated integrator).
 
-    ``y = (x, y, theta, v, omega)``, followed by Dixon et al.'s oscillator ``(zd1, zd2)``
-    with ``controller="dixon"``; ``args = (gains, opt, mode, held, reference, phi_c,
-    phi_r, f1, f2, t0, alpha0)`` with ``reference = (x_r, y_r, theta_r, v_r, omega_r)`` at
-    the start ``t0`` of the step, ``phi_c``, ``phi_r`` the polar angles there and
-    ``alpha0`` the run's (for the oscillator's radius).
+    ``y = (x, y, theta, v, omega)``, followed by the controller's ``opt.n_states`` states
+    (Dixon et al.'s oscillator; :mod:`polarsmc.sim.registry`); ``args = (gains, opt,
+    mode, held, reference, phi_c, phi_r, f1, f2, t0, pc1)`` with ``reference = (x_r, y_r,
+    theta_r, v_r, omega_r)`` at the start ``t0`` of the step, ``phi_c``, ``phi_r`` the
+    polar angles there and ``pc1`` the controller's constant for the run.
     """
-    gains, opt, mode, held, ref, phi_c0, phi_r0, f1, f2, t0, alpha0 = args
+    gains, opt, mode, held, ref, phi_c0, phi_r0, f1, f2, t0, pc1 = args
     x_r0, y_r0, theta_r0, v_r, omega_r = ref
     x_r, y_r, theta_r = reference_step(x_r0, y_r0, theta_r0, v_r, omega_r, t)
     rho = math.sqrt(y[0] * y[0] + y[1] * y[1])
     rho_r = math.sqrt(x_r * x_r + y_r * y_r)
     phi = _polar_angle(y[0], y[1], phi_c0)
     phi_r = _polar_angle(x_r, y_r, phi_r0)
-    dixon = opt.controller == Controller.DIXON
-    zd1 = y[5] if dixon else 0.0
-    zd2 = y[6] if dixon else 0.0
-    u1, u2, _, _, _, _, beta = _control(mode, y[0], y[1], y[2], y[3], y[4], rho, phi, x_r,
-                                        y_r, theta_r, phi_r, rho_r, v_r, omega_r, gains, opt,
-                                        np.nan, zd1, zd2, alpha0, t0 + t)
-    if dixon:
-        k[i, 5], k[i, 6] = oscillator_rate(zd1, zd2, alpha0, beta, t0 + t, opt)
+    stateful = opt.n_states > 0
+    xc1 = y[5] if stateful else 0.0
+    xc2 = y[6] if stateful else 0.0
+    u1, u2, _, _, _, _, aux = _control(mode, y[0], y[1], y[2], y[3], y[4], rho, phi, x_r,
+                                       y_r, theta_r, phi_r, rho_r, v_r, omega_r, gains, opt,
+                                       np.nan, xc1, xc2, pc1, t0 + t)
+    if stateful:
+        k[i, 5], k[i, 6] = state_rate(opt.controller, xc1, xc2, pc1, aux, t0 + t, opt.law)
     if held:
         k[i, 0], k[i, 1], k[i, 2] = 0.0, 0.0, 0.0
     else:
@@ -125,7 +125,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
     horizon = n_steps * dt
     t_stop = min(k_stop + 1, n_steps) * dt
     rec_dt = rec_every * dt
-    n = 7 if opt.controller == Controller.DIXON else 5    # with the oscillator z_d
+    n = 5 + opt.n_states                      # with the controller's own states
     y = np.empty(n)
     y_new = np.empty(n)
     y_stage = np.empty(n)
@@ -158,10 +158,10 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
         limit = _step_limit(t, t_stop, st, v_r, rec_dt, opt, seg_t[i], n_seg[i])
         h = min(st.h, limit - t) if st.h > 0.0 else min(1e-3, limit - t)
         y[0], y[1], y[2], y[3], y[4] = st.x, st.y, st.theta, st.v, st.omega
-        if n == 7:
-            y[5], y[6] = st.zd1, st.zd2
+        if n > 5:
+            y[5], y[6] = st.xc1, st.xc2
         args = (law_gains, opt, mode, held, (st.x_r, st.y_r, st.theta_r, v_r, omega_r),
-                st.phi, st.phi_r, f1, f2, t, st.alpha0)
+                st.phi, st.phi_r, f1, f2, t, st.pc1)
         err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
         tally[i].steps += 1
         while not err <= 1.0 or tally[i].steps > budget:
@@ -188,9 +188,9 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
         if opt.limited:                   # the saturated integrator's bound, exactly
             st.v = clamp(st.v, opt.v_max)
             st.omega = clamp(st.omega, opt.w_max)
-        if n == 7:                        # the oscillator, back on its radius delta_d
-            scale = dixon_radius(t_new, st.alpha0, opt)[0] / math.hypot(y_new[5], y_new[6])
-            st.zd1, st.zd2 = scale * y_new[5], scale * y_new[6]
+        if n > 5:                         # the controller's states, back on their set
+            st.xc1, st.xc2 = state_project(opt.controller, y_new[5], y_new[6], st.pc1, t_new,
+                                           opt.law)
         st.rho = math.sqrt(st.x * st.x + st.y * st.y)
         st.phi = _polar_angle(st.x, st.y, st.phi)
         if v_r != 0.0 or omega_r != 0.0:

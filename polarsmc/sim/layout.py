@@ -18,7 +18,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["LawGains", "KernelOptions", "GAINS", "STATE", "TALLY", "SIGNALS", "SIGNAL"]
+__all__ = ["LawGains", "KernelOptions", "GAINS", "STATE", "TALLY", "SIGNALS", "SIGNAL", "N_LAW",
+           "N_STATES"]
+
+#: Floats a controller packs its own gains into (``KernelOptions.law``).
+N_LAW = 6
+#: Most controller states a controller may carry (``STATE.xc1``, ``xc2``).
+N_STATES = 2
 
 
 class LawGains(NamedTuple):
@@ -61,10 +67,6 @@ class KernelOptions(NamedTuple):
     still_speed: float
     brake: bool
     n_surface: bool
-    kx: float               #: Kanayama baseline gains
-    ky: float
-    kth: float
-    kv: float               #: the velocity loop of the comparison controller in use
     system: int             #: :class:`~polarsmc.base.enums.System`
     rtol: float             #: continuous system: tolerances and largest step
     atol: float
@@ -83,14 +85,10 @@ class KernelOptions(NamedTuple):
     w_max: float            #: |omega_c| (rad/s)
     alpha_max: float        #: each wheel's |angular acceleration| (rad/s^2)
     tau_max: float          #: each wheel's |torque| (N m)
-    dixon_k1: float         #: Dixon et al.'s gains (:class:`~polarsmc.sim.params.Dixon`;
-    dixon_k2: float         #: alpha0 is per run, in STATE)
-    dixon_alpha1: float
-    dixon_eps1: float
-    aicardi_gamma: float    #: Aicardi et al.'s gains (:class:`~polarsmc.sim.params.Aicardi`)
-    aicardi_k: float
-    aicardi_h: float
-
+    supervised: bool        #: Table I's supervisor drives the controller (the paper's laws)
+    n_states: int           #: how many controller states (``xc1``, ``xc2``) it integrates
+    law: np.ndarray         #: the controller's own gains, packed by its registry entry
+    #: (:data:`polarsmc.sim.registry.REGISTRY`; :data:`N_LAW` floats)
 
 #: Per-run state carried between blocks of control steps.
 STATE = np.dtype([
@@ -107,8 +105,8 @@ STATE = np.dtype([
     ("abs_st_prev", "f8"),    # derivative="backward": |s_theta| at the previous sample
     ("f1", "f8"), ("f2", "f8"),   # disturbance="worst": the value held
     ("f_index", "f8"),        # ... and the sample it was set at (-1: none yet)
-    ("zd1", "f8"), ("zd2", "f8"),   # controller="dixon": the oscillator z_d
-    ("alpha0", "f8"),         # ... and its alpha0 (Dixon.alpha0, or from the initial error)
+    ("xc1", "f8"), ("xc2", "f8"),   # the controller's own state (Dixon et al.'s z_d)
+    ("pc1", "f8"),            # ... and a constant of the run (Dixon et al.'s alpha0)
 ], align=True)
 
 #: Per-run running metrics (see :func:`polarsmc.sim.metrics.summary_records`).
@@ -129,8 +127,9 @@ TALLY = np.dtype([
 #: commands; ``u1_applied, u2_applied`` what the actuators deliver
 #: (:class:`~polarsmc.sim.params.Actuators`; equal to ``u1, u2`` without bounds),
 #: ``tau_left, tau_right`` the wheel torques (19) of the applied input and ``saturated``
-#: 1.0 where a bound is active (0.0 elsewhere).  ``zd1, zd2`` are the oscillator of
-#: Dixon et al.'s controller (0.0 for the others).
+#: 1.0 where a bound is active (0.0 elsewhere).  ``zd1, zd2`` are the controller's own
+#: state (``STATE.xc1``, ``xc2``): the oscillator of Dixon et al.'s controller, 0.0 for
+#: the controllers that carry none.
 SIGNALS = ("x", "y", "theta", "v", "omega", "rho", "phi",
            "x_r", "y_r", "theta_r", "rho_r", "phi_r", "v_r", "omega_r",
            "rho_e", "phi_e", "theta_e", "distance",

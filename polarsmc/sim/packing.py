@@ -10,10 +10,11 @@ import math
 
 import numpy as np
 
-from ..base.enums import Controller, Derivative, Origin, Signum, System
-from .layout import GAINS, STATE, TALLY, KernelOptions, LawGains
+from ..base.enums import Derivative, Origin, Signum, System
+from .layout import GAINS, N_LAW, STATE, TALLY, KernelOptions, LawGains
 from ..model.dynamics import Robot
 from .params import Actuators, Disturbance, Gains, Options, Switching
+from .registry import spec
 
 __all__ = ["law_gains", "kernel_options", "gains_records", "initial_state", "segments",
            "empty_tally"]
@@ -44,9 +45,7 @@ def law_gains(gains: Gains, options: Options | None = None) -> LawGains:
     """
     lg = LawGains(*(float(getattr(gains, name)) for name in LawGains._fields
                     if name != "w_theta"))
-    if options is not None and options.controller == "repaired":
-        lg = lg._replace(k0=float(options.repaired.k0), w_theta=options.repaired.w_theta)
-    return lg
+    return lg if options is None else spec(options.controller).law_gains(lg, options)
 
 
 def kernel_options(options: Options | None = None, switching: Switching | None = None,
@@ -81,24 +80,22 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
     o = Options() if options is None else options
     rb = Robot() if robot is None else robot
     sw = Switching() if switching is None else switching
-    kg = o.kanayama
-    kv = {"dixon": o.dixon.kv, "aicardi": o.aicardi.kv}.get(o.controller, kg.kv)
+    entry = spec(o.controller)
     d = Disturbance() if disturbance is None else disturbance
     act = Actuators() if actuators is None else actuators
     f_period = 0.0 if d.kind == "none" else (o.dt if d.sample_period is None
                                              else d.sample_period)
-    # the repaired controller solves the position law exactly, whatever o.derivative says
-    derivative = "exact" if o.controller == "repaired" else o.derivative
+    derivative = "exact" if entry.exact else o.derivative
     return KernelOptions(
         dt=o.dt, substeps=o.substeps, signum=int(Signum.from_name(o.signum)),
         width=o.boundary_layer, derivative=int(Derivative.from_name(derivative)),
         det_tol=o.det_tol, rho_eps=o.rho_eps, origin=int(Origin.from_name(o.origin)),
-        controller=int(Controller.from_name(o.controller)), diverge_bound=o.diverge_bound,
+        controller=int(entry.code), diverge_bound=o.diverge_bound,
         settle_distance=o.settle_distance, settle_heading=o.settle_heading,
         g1=o.input_gain[0], g2=o.input_gain[1],
         enter_distance=sw.enter_distance, exit_distance=sw.exit_distance,
         enter_speed=sw.enter_speed, still_speed=sw.still_speed, brake=bool(sw.brake),
-        n_surface=bool(sw.n_surface), kx=kg.kx, ky=kg.ky, kth=kg.kth, kv=kv,
+        n_surface=bool(sw.n_surface),
         system=int(System.from_name(o.system)), rtol=o.rtol, atol=o.atol,
         max_step=o.max_step, f_period=f_period,
         worst=d.kind == "worst", f_bound=d.bound,
@@ -106,9 +103,19 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         tau_m=0.5 * rb.r * rb.m, tau_i=0.5 * rb.r * rb.I0 / rb.b, tau_f=0.5 * rb.r * rb.m * rb.d,
         tau_b=rb.b, wheel_r=rb.r, limited=act.bounded, v_max=_or_inf(act.speed),
         w_max=_or_inf(act.turn_rate), alpha_max=_or_inf(act.wheel_acceleration),
-        tau_max=_or_inf(act.torque), dixon_k1=o.dixon.k1, dixon_k2=o.dixon.k2,
-        dixon_alpha1=o.dixon.alpha1, dixon_eps1=o.dixon.eps1,
-        aicardi_gamma=o.aicardi.gamma, aicardi_k=o.aicardi.k, aicardi_h=o.aicardi.h)
+        tau_max=_or_inf(act.torque), supervised=entry.supervised, n_states=entry.n_states,
+        law=_packed(entry, o))
+
+
+def _packed(entry, options) -> np.ndarray:
+    """The controller's own gains as :data:`~polarsmc.sim.layout.N_LAW` floats (an array:
+    a tuple inside the options cannot cross into the parallel loop)."""
+    law = () if entry.pack is None else tuple(float(x)
+                                              for x in entry.pack(entry.record(options)))
+    if len(law) > N_LAW:
+        raise ValueError(f"controller {entry.name!r} packs {len(law)} gains; "
+                         f"KernelOptions.law holds {N_LAW}")
+    return np.array(law + (0.0,) * (N_LAW - len(law)))
 
 
 def _or_inf(bound):
@@ -125,12 +132,11 @@ def gains_records(gains_list, options: Options | None = None) -> np.ndarray:
 
 
 def initial_state(cases, options: Options | None = None) -> np.ndarray:
-    """The :data:`~polarsmc.sim.layout.STATE` of each case at t = 0 (with
-    ``options.controller == "dixon"``, the oscillator's start,
+    """The :data:`~polarsmc.sim.layout.STATE` of each case at t = 0, with the
+    controller's states where its registry entry starts them (Dixon et al.'s oscillator,
     :func:`~polarsmc.laws.dixon.dixon_start`)."""
-    from ..laws.dixon import dixon_start
-
     options = Options() if options is None else options
+    entry = spec(options.controller)
     state = np.zeros(len(cases), dtype=STATE)
     for i, c in enumerate(cases):
         st = state[i:i + 1]
@@ -139,8 +145,8 @@ def initial_state(cases, options: Options | None = None) -> np.ndarray:
         st["rho"], st["phi"] = c.robot.rho, c.robot.phi
         st["x_r"], st["y_r"], st["theta_r"] = c.reference.start.cartesian()
         st["phi_r"] = c.reference.start.phi
-        if options.controller == "dixon":
-            st["zd1"], st["zd2"], st["alpha0"] = dixon_start(c, options.dixon)
+        if entry.start is not None:
+            st["xc1"], st["xc2"], st["pc1"] = entry.start(c, entry.record(options))
     state["abs_st_prev"] = np.nan
     state["f_index"] = -1.0
     return state

@@ -248,7 +248,7 @@ class Kanayama:
 @dataclass(frozen=True)
 class Dixon:
     """Gains of Dixon et al.'s unified tracking and regulation controller with a velocity
-    loop (:func:`polarsmc.laws.kanayama.dixon_control`).
+    loop (:func:`polarsmc.laws.dixon.control`).
 
     The defaults follow one rule, stated in :mod:`polarsmc.laws.kanayama`: ``k1 = k2 =
     alpha1 = lambda``, ``kv = 100 lambda``, ``eps1 = 0.02`` and ``alpha0`` from the
@@ -289,7 +289,7 @@ class Dixon:
 @dataclass(frozen=True)
 class Aicardi:
     """Gains of Aicardi et al.'s polar-coordinate posture stabiliser with a velocity loop
-    (:func:`polarsmc.laws.kanayama.aicardi_control`).
+    (:func:`polarsmc.laws.aicardi.control`).
 
     ``v = gamma cos(alpha) e``, ``omega = k alpha + gamma cos(alpha) sin(alpha) / alpha
     (alpha + h theta)``.  The defaults follow one rule, stated in
@@ -587,7 +587,7 @@ class Options:
         regulation controller, the paper's [9], with its oscillator ``z_d``
         (:class:`Dixon`); ``"aicardi"``, Aicardi et al.'s polar posture stabiliser
         (:class:`Aicardi`), which applies only to a reference that never moves
-        (:func:`polarsmc.laws.kanayama.applies`; :func:`~polarsmc.sim.simulate.simulate` refuses
+        (:func:`polarsmc.sim.registry.applies`; :func:`~polarsmc.sim.simulate.simulate` refuses
         other cases).
     kanayama : Kanayama
         Gains of Kanayama et al.'s law.

@@ -17,13 +17,12 @@ import numpy as np
 from numba import njit, prange
 
 from .actuators import actuate, clamp, saturated, torques
-from ..laws.kanayama import baseline_control
-from ..laws.dixon import oscillator_step
 from ..laws.sliding import heading_control, next_mode, position_law, worst_disturbance
-from ..base.enums import Controller, Derivative, Mode, Origin, Status
+from ..base.enums import Derivative, Mode, Origin, Status
 from ..model.kinematics import wrap_angle
 from .layout import LawGains
 from .plant import rk4_cartesian, rk4_cartesian_bounded, rk4_polar, rk4_polar_bounded
+from .registry import comparison_control, state_step
 from ..model.reference import reference_step, segment_velocity
 from ..laws.surfaces import abs_smooth, tracking_errors
 
@@ -38,14 +37,15 @@ def _law_gains(g):
 
 @njit(cache=True, inline="always")
 def _control(mode, x, y, theta, v, omega, rho, phi, x_r, y_r, theta_r, phi_r, rho_r, v_r,
-             omega_r, gains, opt, abs_st_prev, zd1, zd2, alpha0, t):
-    """The input of ``mode``'s law: ``(u1, u2, s1, s2, s_theta, det, beta)``; ``beta`` is
-    the rotation rate of Dixon et al.'s oscillator ``(zd1, zd2)`` of radius
-    ``alpha0 exp(-alpha1 t) + eps1`` (0 otherwise)."""
+             omega_r, gains, opt, abs_st_prev, xc1, xc2, pc1, t):
+    """The input of ``mode``'s law: ``(u1, u2, s1, s2, s_theta, det, aux)``; in
+    ``Mode.BASELINE`` the registered controller ``opt.controller``'s, with its states
+    ``xc1, xc2``, its constant ``pc1`` and ``aux`` what their rate needs (Dixon et al.'s
+    rotation rate; :mod:`polarsmc.sim.registry`), 0 otherwise."""
     if mode == Mode.BASELINE:
-        u1, u2, beta = baseline_control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r,
-                                        omega_r, zd1, zd2, alpha0, t, opt)
-        return u1, u2, 0.0, 0.0, 0.0, 1.0, beta
+        u1, u2, aux = comparison_control(opt.controller, x, y, theta, v, omega, x_r, y_r,
+                                         theta_r, v_r, omega_r, xc1, xc2, pc1, t, opt.law)
+        return u1, u2, 0.0, 0.0, 0.0, 1.0, aux
     if mode == Mode.HEADING:
         u1, u2, s_theta = heading_control(theta, v, omega, theta_r, v_r, omega_r, gains, opt)
         return u1, u2, 0.0, s_theta, s_theta, 1.0, 0.0
@@ -93,8 +93,8 @@ def _record(sig, st, rho_r, v_r, omega_r, distance, u1, u2, s1, s2, s_theta, det
     sig.tau_left = tau_l
     sig.tau_right = tau_r
     sig.saturated = 1.0 if sat else 0.0
-    sig.zd1 = st.zd1
-    sig.zd2 = st.zd2
+    sig.zd1 = st.xc1
+    sig.zd2 = st.xc2
 
 
 @njit(cache=True, inline="always")
@@ -246,11 +246,11 @@ def _instant(t, count_switch, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n
     """Everything at one instant before the plant moves: the reference's velocity and its
     stop inside ``rho_eps``, the supervisor, the law, the signals, ``t_end``.
 
-    Returns ``(u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, beta)``:
+    Returns ``(u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, aux)``:
     ``u`` is the input the law commands, ``a = diag(input_gain) u_applied - f`` the
     plant's accelerations with the input the actuators deliver, ``f`` the disturbance
-    passed in, or the worst case (``opt.worst``) set on its sample grid, and ``beta`` the
-    rotation rate of Dixon et al.'s oscillator.
+    passed in, or the worst case (``opt.worst``) set on its sample grid, and ``aux`` what
+    the rate of the controller's states needs (:func:`_control`).
     """
     rho_eps = opt.rho_eps
     rho_r = math.sqrt(st.x_r * st.x_r + st.y_r * st.y_r)
@@ -265,7 +265,7 @@ def _instant(t, count_switch, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n
     # a robot whose posture the origin rule holds is not moving, whatever v says
     held = st.rho < rho_eps and (opt.origin == Origin.FREEZE
                                  or (opt.origin == Origin.JOINT and st.frozen))
-    if opt.controller != Controller.CHWA and opt.controller != Controller.REPAIRED:
+    if not opt.supervised:
         mode = Mode.BASELINE.value                 # a baseline bypasses the supervisor
     else:
         mode = next_mode(st.mode, distance, 0.0 if held else st.v, v_r, opt)
@@ -273,10 +273,10 @@ def _instant(t, count_switch, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n
             tally.switches += 1
     prev = st.abs_st_prev if mode == st.mode else np.nan
     st.mode = mode
-    u1, u2, s1, s2, s_theta, det, beta = _control(
+    u1, u2, s1, s2, s_theta, det, aux = _control(
         mode, st.x, st.y, st.theta, st.v, st.omega, st.rho, st.phi, st.x_r, st.y_r,
-        st.theta_r, st.phi_r, rho_r, v_r, omega_r, gains, opt, prev, st.zd1, st.zd2,
-        st.alpha0, t)
+        st.theta_r, st.phi_r, rho_r, v_r, omega_r, gains, opt, prev, st.xc1, st.xc2,
+        st.pc1, t)
     st.abs_st_prev = abs_smooth(s_theta, gains.w_theta)[0]
     if opt.worst:
         f1, f2 = _worst(t, st, mode, s1, s2, s_theta, rho_r, v_r, gains, opt)
@@ -287,7 +287,7 @@ def _instant(t, count_switch, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n
     st.t_end = t
     if mode == Mode.POSITION or mode == Mode.REVERSE:
         tally.min_det = min(tally.min_det, abs(det))
-    return u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, beta
+    return u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, aux
 
 
 @njit(cache=True, inline="always")
@@ -331,7 +331,7 @@ def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t,
     """One control period of one run; returns True once the run has stopped."""
     dt = opt.dt
     t = k * dt
-    u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, beta = _instant(
+    u1, u2, a1, a2, det, mode, held, v_r, omega_r, distance, f1, f2, aux = _instant(
         t, k > 0, st, tally, sig, gains, opt, seg_t, seg_v, seg_w, n_seg, f1, f2)
     if rec_every > 0 and k % rec_every == 0:
         rec[k // rec_every] = sig
@@ -346,8 +346,9 @@ def _control_step(k, n_steps, rec_every, st, tally, sig, rec, gains, opt, seg_t,
         return True
     # plant over one control period: z_dot = z_r_dot + g u - f, z_r_dot = 0 within segments
     _advance(st, a1, a2, held, v_r, omega_r, opt, y, kk, y_stage)
-    if opt.controller == Controller.DIXON:     # the controller's own state, at its rate
-        st.zd1, st.zd2 = oscillator_step(st.zd1, st.zd2, st.alpha0, beta, t, dt, opt)
+    if opt.n_states > 0:                      # the controller's own states, at its rate
+        st.xc1, st.xc2 = state_step(opt.controller, st.xc1, st.xc2, st.pc1, aux, t, dt,
+                                    opt.law)
     if not _finite_and_bounded(st, opt.diverge_bound):
         _stop(st, Status.DIVERGED, t + dt)
         return True

@@ -15,7 +15,6 @@ import numpy as np
 
 from . import arguments
 from ..base.numba_cache import call_recovering
-from ..laws.kanayama import applies
 from ..model.case import Case
 from .disturbance import Draws
 from ..model.dynamics import Robot
@@ -26,6 +25,7 @@ from .sampled import run_block
 from .packing import empty_tally, gains_records, initial_state, kernel_options, segments
 from .params import Actuators, Disturbance, Gains, Options, ParameterError, Switching, \
     check_positive
+from .registry import REGISTRY, applies, spec
 from .result import SimResult
 
 __all__ = ["Case", "SimResult", "simulate"]
@@ -117,9 +117,10 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
 
     state = initial_state(cases, options)
     seg_t, seg_v, seg_w, n_seg = segments(cases)
-    if options.controller == "repaired":
+    entry = spec(options.controller)
+    if entry.check is not None:
         for g in gains_list:
-            options.repaired.check(g)
+            entry.check(entry.record(options), g)
     gains_rec = gains_records(gains_list, options)
     if robot is not None and not isinstance(robot, Robot):
         raise ParameterError("robot must be a Robot")
@@ -131,10 +132,11 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     if moving:
         raise ParameterError(f"controller '{options.controller}' stabilises a fixed "
                              f"posture; the reference of case {moving[0]!r} moves "
-                             "(polarsmc.laws.kanayama.applies)")
-    if disturbance.kind == "worst" and options.controller not in ("chwa", "repaired"):
+                             "(polarsmc.sim.registry.applies)")
+    if disturbance.kind == "worst" and not entry.supervised:
+        supervised = " or ".join(repr(n) for n, s in REGISTRY.items() if s.supervised)
         raise ParameterError("disturbance kind 'worst' is defined by the paper's sliding "
-                             "variables; it needs controller='chwa' or 'repaired'")
+                             f"variables; it needs controller={supervised}")
     opt = kernel_options(options, switching, disturbance, robot=robot, actuators=actuators)
     kernel = run_continuous_block if options.system == "continuous" else run_block
     tally = empty_tally(n)
