@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-EXTRAS := test,book,dev,sweep
+EXTRAS := test,book,dev,sweep,control
 
 .PHONY: venv book pdf test bench bench-compare identity lock lab clean
 
@@ -57,7 +57,7 @@ identity: venv
 	$(BIN)/python benchmarks/identity.py $(REV)
 
 lock: venv
-	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep \
+	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep --extra control \
 	    --generate-hashes --python-version 3.11 \
 	    --python-platform x86_64-manylinux_2_28 --no-header -o environment.lock
 
