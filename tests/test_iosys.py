@@ -11,7 +11,7 @@ Measured over 3 s: positions and heading agree to 1e-10 .. 1e-7 (m, rad; the pos
 are tens of metres), the speeds to 1e-9 .. 1.1e-6 (m/s, rad/s; the worst is Scenario
 6, whose robot starts at the origin).  ``TOL = 1e-5`` on every state is ten times the
 worst measured gap and far below what a wrong gain does (the foil: q1 = 10.5 instead
-of 10 moves the trajectory by more than 1e-2).
+of 10 moves Scenario 2's trajectory by more than 1 m; the test asks for 1e-2).
 
 The supervisor of the blocks has no hysteresis memory (see the module), so the
 comparison is made where the simulator's mode never changes: each test checks that
