@@ -57,8 +57,8 @@ identity: venv
 	$(BIN)/python benchmarks/identity.py $(REV)
 
 lock: venv
-	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep --extra control \
-	    --generate-hashes --python-version 3.11 \
+	$(BIN)/uv pip compile pyproject.toml --extra test --extra book --extra dev --extra sweep \
+	    --extra control --generate-hashes --python-version 3.11 \
 	    --python-platform x86_64-manylinux_2_28 --no-header -o environment.lock
 
 lab: venv

@@ -28,9 +28,10 @@ What the simulator carries between its steps and these blocks do not:
   at the ODE solver's evaluations would depend on where the solver happens to evaluate
   (rejected steps included).  So the controller evaluates the supervisor from the
   current state alone, as seen from the position mode: ``next_mode(POSITION, ...)``.
-  The mode is then the simulator's exactly as long as the heading mode is not entered
-  (on Table II's scenarios, until the robot has settled: about 3.4 s on Scenario 2,
-  never on the moving references); inside the heading mode the block leaves it as soon
+  The mode is then the simulator's as long as the heading mode is not entered (on
+  Table II's scenarios, until the robot has settled near the one still reference,
+  Scenario 2's; never on the moving references), except that the simulator picks it
+  at the start of each of its steps and the block at every evaluation; inside the heading mode the block leaves it as soon
   as the distance exceeds ``enter_distance`` or the speed ``enter_speed``, without the
   band between ``enter_distance`` and ``exit_distance``.
 * **Section III's stop of the reference** inside ``rho_eps`` is a function of time
