@@ -34,7 +34,7 @@ except ImportError:                      # the extra is in the lock: fail, never
 
 from polarsmc import Disturbance, Gains, Options, scenario, scenario5_toward_origin, \
     scenarios, simulate
-from polarsmc.laws.kanayama import applies
+from polarsmc.sim.registry import applies
 from polarsmc.outputs import iosys
 
 HORIZON = 3.0

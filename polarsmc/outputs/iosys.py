@@ -69,20 +69,18 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass, replace
-from typing import Callable
+from dataclasses import replace
 
 import numpy as np
 
 from ..base.enums import Mode
 from ..base.validation import ParameterError
-from ..laws.dixon import dixon_start, oscillator_rate
-from ..laws.kanayama import applies
 from ..laws.sliding import next_mode
 from ..model.kinematics import cartesian_rates, wrap_angle
 from ..model.reference import reference_step
 from ..sim.packing import kernel_options, law_gains
 from ..sim.params import Disturbance, Gains, Options, Switching
+from ..sim.registry import REGISTRY, applies, spec, state_rate
 from ..sim.sampled import _control
 
 __all__ = ["plant_system", "controller_system", "closed_loop", "initial_state",
@@ -102,49 +100,24 @@ def _control_module():
     return control
 
 
-# ------------------------------------------------------------------ the controllers' table
+# ------------------------------------------------------------------ the controllers' states
 
-@dataclass(frozen=True)
-class _Law:
-    """What the blocks need to know of one controller (the future registry's entry)."""
-
-    supervised: bool                     #: Table I's supervisor picks the mode
-    states: tuple = ()                   #: the controller's own states
-    #: their initial values and the run's constant (alpha0): ``start(case, options)``
-    start: Callable | None = None
-    #: their rates: ``rate(states, alpha0, beta, t, kernel_options)``
-    rate: Callable | None = None
+#: The states of each controller's block (empty: a static block), from the registry.
+CONTROLLER_STATES = {name: ("zd1", "zd2")[:s.n_states] for name, s in REGISTRY.items()}
 
 
-def _dixon_start(case, options):
-    zd1, zd2, alpha0 = dixon_start(case, options.dixon)
-    return (zd1, zd2), alpha0
-
-
-def _dixon_rate(z, alpha0, beta, t, opt):
-    return oscillator_rate(z[0], z[1], alpha0, beta, t, opt)
-
-
-#: One entry per controller of :data:`polarsmc.sim.params.CONTROLLERS`.
-_LAWS = {
-    "chwa": _Law(supervised=True),
-    "repaired": _Law(supervised=True),
-    "kanayama": _Law(supervised=False),
-    "dixon": _Law(supervised=False, states=("zd1", "zd2"), start=_dixon_start,
-                  rate=_dixon_rate),
-    "aicardi": _Law(supervised=False),
-}
-
-#: The states of each controller's block (empty: a static block).
-CONTROLLER_STATES = {name: law.states for name, law in _LAWS.items()}
+def _start(entry, case, options):
+    """The controller's states at t = 0 and its constant for the run (registry)."""
+    if entry.start is None:
+        return (), 0.0
+    xc1, xc2, pc1 = entry.start(case, entry.record(options))
+    return (xc1, xc2)[:entry.n_states], pc1
 
 
 def _options_for(controller, options):
     """``options`` with ``controller``, checked as the continuous system checks them."""
     o = Options() if options is None else options
-    if controller not in _LAWS:
-        raise ParameterError(f"controller must be one of {', '.join(_LAWS)}, "
-                             f"got {controller!r}")
+    spec(controller)                     # refuses an unknown name, naming the choices
     if o.origin == "freeze":
         raise ParameterError("origin='freeze' integrates the polar form (11); the "
                              "python-control plant is the Cartesian form (10)")
@@ -321,22 +294,19 @@ def controller_system(controller, case, gains=None, options=None, switching=None
     """
     ct = _control_module()
     o = _options_for(controller, options)
-    law = _LAWS[controller]
+    entry = spec(controller)
     if not applies(controller, case):
         raise ParameterError(f"controller {controller!r} does not apply to this case "
-                             "(polarsmc.laws.kanayama.applies)")
+                             "(polarsmc.sim.registry.applies)")
     g = Gains() if gains is None else gains
-    if controller == "repaired":
-        o.repaired.check(g)
+    if entry.check is not None:
+        entry.check(entry.record(o), g)
     lg = law_gains(g, o)
     opt = kernel_options(o, switching if switching is not None else Switching(),
                          Disturbance(kind="none"))
     at = reference_path(case, o, horizon)
     phi_c0, phi_r0 = case.robot.phi, case.reference.start.phi
-    if law.start is not None:
-        _, alpha0 = law.start(case, o)
-    else:
-        alpha0 = 0.0
+    _, pc1 = _start(entry, case, o)
     baseline = int(Mode.BASELINE)
     position = int(Mode.POSITION)
 
@@ -348,29 +318,30 @@ def controller_system(controller, case, gains=None, options=None, switching=None
         phi = phi_c0 if rho == 0.0 else phi_c0 + wrap_angle(math.atan2(y, x) - phi_c0)
         phi_r = phi_r0 if rho_r == 0.0 else phi_r0 + wrap_angle(math.atan2(y_r, x_r)
                                                                  - phi_r0)
-        if law.supervised:
+        if entry.supervised:
             mode = next_mode(position, math.hypot(x - x_r, y - y_r), v, v_r, opt)
         else:
             mode = baseline
-        zd1, zd2 = (float(z[0]), float(z[1])) if law.states else (0.0, 0.0)
-        u1, u2, _, _, _, _, beta = _control(mode, x, y, theta, v, omega, rho, phi, x_r,
-                                            y_r, theta_r, phi_r, rho_r, v_r, omega_r, lg,
-                                            opt, np.nan, zd1, zd2, alpha0, float(t))
-        return u1, u2, beta
+        xc1, xc2 = (float(z[0]), float(z[1])) if entry.n_states else (0.0, 0.0)
+        u1, u2, _, _, _, _, aux = _control(mode, x, y, theta, v, omega, rho, phi, x_r,
+                                           y_r, theta_r, phi_r, rho_r, v_r, omega_r, lg,
+                                           opt, np.nan, xc1, xc2, pc1, float(t))
+        return u1, u2, aux
 
     def output(t, z, s, params):
         u1, u2, _ = evaluate(t, z, s)
         return np.array([u1, u2])
 
     kwargs = dict(inputs=list(STATES), outputs=["u1", "u2"], name=name)
-    if not law.states:
+    if not entry.n_states:
         return ct.nlsys(None, output, **kwargs)
 
     def update(t, z, s, params):
         beta = evaluate(t, z, s)[2]
-        return np.array(law.rate(z, alpha0, beta, float(t), opt))
+        return np.array(state_rate(opt.controller, float(z[0]), float(z[1]), pc1, beta,
+                                   float(t), opt.law))
 
-    return ct.nlsys(update, output, states=list(law.states), **kwargs)
+    return ct.nlsys(update, output, states=list(CONTROLLER_STATES[controller]), **kwargs)
 
 
 def closed_loop(case, controller=None, gains=None, options=None, switching=None, *,
@@ -440,8 +411,7 @@ def initial_state(case, controller=None, options=None):
     o = Options() if options is None else options
     controller = o.controller if controller is None else controller
     o = _options_for(controller, o)
-    law = _LAWS[controller]
+    entry = spec(controller)
     x0 = [*case.robot.cartesian(), *case.velocity]
-    if law.start is not None:
-        x0 += list(law.start(case, o)[0])
+    x0 += list(_start(entry, case, o)[0])
     return np.array(x0, dtype=float)
