@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from polarsmc import Actuators, Case, Options, Posture, Reference, scenario, simulate
-from polarsmc.studies.actuation import (bound_study, edge_refinement, initial_distance,
+from polarsmc.studies.actuation import (bound_study, describe_share, edge_refinement,
+                                        held_at_speed, initial_distance,
                                         posture_share, scale_edges, scale_sweep,
                                         scaled_bounds, settled)
 from polarsmc.studies.experiments import random_postures
@@ -70,3 +71,16 @@ def test_posture_share_seeds_repeat_a_run_alone():
                      actuators=Actuators(speed=20.0), duration=5.0).summary()
     assert alone["position_error"].iloc[0] == f["position_error"].iloc[2]
     assert (f["peak_v"] <= 20.0 * (1 + 1e-12)).all()
+
+
+def test_held_at_speed_and_describe_share_on_a_known_table():
+    f = pd.DataFrame({"converged": [True, False, False, False],
+                      "final_v": [1.0, -1.0, 0.4, 1.0 - 1e-12],
+                      "settling_time": [3.0, np.nan, np.nan, np.nan],
+                      "heading_settling_time": [4.0, np.nan, np.nan, np.nan],
+                      "peak_torque": [2.0, 5.0, 1.0, 3.0]})
+    assert held_at_speed(f, 1.0).tolist() == [False, True, False, True]
+    row = describe_share(f, 1.0)
+    assert row == {"converged (share)": 0.25, "latest settled at (s)": 4.0,
+                   "failed at the speed bound (count)": 2,
+                   "failed, other (count)": 1, "peak wheel torque (N m)": 5.0}

@@ -7,7 +7,8 @@
 * :func:`scale_edges`, where each scenario stops converging on the grid, and
   :func:`edge_refinement`, the runs on both sides of each edge again with other options;
 * :func:`bound_study`, the six scenarios under each of several bounds;
-* :func:`posture_share`, one reference from many initial postures under bounds.
+* :func:`posture_share`, one reference from many initial postures under bounds, and
+  :func:`held_at_speed` and :func:`describe_share`, how its runs ended.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from ..sim.params import Actuators, Disturbance, Options
 from ..sim.simulate import simulate
 
 __all__ = ["SCALES", "settled", "initial_distance", "scaled_bounds", "scale_sweep",
-           "scale_edges", "edge_refinement", "bound_study", "posture_share"]
+           "scale_edges", "edge_refinement", "bound_study", "posture_share",
+           "held_at_speed", "describe_share"]
 
 #: The grid of scales, from generous (200) to tight (0.5), 25 values evenly in log.
 SCALES = np.geomspace(200.0, 0.5, 25)
@@ -244,3 +246,47 @@ def posture_share(reference, postures, actuators: Actuators | None = None, *,
     f["converged"] = tolerance.met(f)
     f.attrs["seeds"] = res.seeds
     return f
+
+
+def held_at_speed(summary, speed: float, *, atol: float = 1e-9):
+    """Which runs failed while driving at the speed bound at the end.
+
+    Parameters
+    ----------
+    summary : DataFrame
+        With ``converged`` (e.g. :func:`posture_share`) and ``final_v`` columns.
+    speed : float
+        The speed bound (m/s).
+    atol : float
+        How close to the bound counts as at it.
+
+    Returns
+    -------
+    Series of bool
+    """
+    return ~summary["converged"] & (summary["final_v"].abs() >= speed - atol)
+
+
+def describe_share(summary, speed: float) -> dict:
+    """How the runs of a posture study ended, for a table row.
+
+    Parameters
+    ----------
+    summary : DataFrame
+        :func:`posture_share`'s result.
+    speed : float
+        The speed bound of :func:`held_at_speed` (m/s).
+
+    Returns
+    -------
+    dict
+        ``converged (share)``, ``latest settled at (s)`` (:func:`settled`, converged
+        runs), ``failed at the speed bound (count)``, ``failed, other (count)`` and
+        ``peak wheel torque (N m)``.
+    """
+    f, at_bound = summary, held_at_speed(summary, speed)
+    return {"converged (share)": f["converged"].mean(),
+            "latest settled at (s)": settled(f[f["converged"]]).max(),
+            "failed at the speed bound (count)": int(at_bound.sum()),
+            "failed, other (count)": int((~f["converged"]).sum() - at_bound.sum()),
+            "peak wheel torque (N m)": f["peak_torque"].max()}
