@@ -12,13 +12,21 @@ Examples
 'diverged'
 >>> Derivative.from_name("exact") is Derivative.EXACT
 True
+>>> Origin.names()
+('cartesian', 'freeze', 'joint')
+
+Each discrete option's names are defined here once: the parameters validate against
+:meth:`~_Named.names` (:data:`polarsmc.sim.params.DERIVATIVES` and its siblings are these
+tuples), the compiled code receives :meth:`~_Named.from_name`'s integer, and the command
+line offers the same names as its ``choices``.
 """
 
 from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System"]
+__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System",
+           "DisturbanceKind"]
 
 
 class _Named(IntEnum):
@@ -26,14 +34,32 @@ class _Named(IntEnum):
 
     @property
     def label(self) -> str:
+        """The member's word in the Python API (its name in lower case)."""
         return self.name.lower()
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
+        """The members' :attr:`label`, in the order of their codes.
+
+        Returns
+        -------
+        tuple of str
+        """
         return tuple(m.label for m in cls)
 
     @classmethod
     def from_name(cls, name: str):
+        """The member whose name is ``name`` in any case (:exc:`KeyError` if none).
+
+        Parameters
+        ----------
+        name : str
+            One of :meth:`names`.
+
+        Returns
+        -------
+        _Named
+        """
         return cls[name.upper()]
 
 
@@ -101,3 +127,14 @@ class System(_Named):
 
     SAMPLED = 0     #: the law sampled every dt with a zero-order hold
     CONTINUOUS = 1  #: the law at every instant, adaptive Dormand-Prince 5(4)
+
+
+class DisturbanceKind(_Named):
+    """Which disturbance ``f`` acts (:class:`polarsmc.sim.params.Disturbance`)."""
+
+    GAUSSIAN = 0    #: Section IV's independent normal draws
+    CLIPPED = 1     #: the same draws clipped to ``|f_i| <= bound``
+    NONE = 2        #: f = 0
+    CONSTANT = 3    #: f = (bound, bound)
+    SINE = 4        #: f = bound (sin w t, cos w t)
+    WORST = 5       #: f = -bound sgn(A^T s), set by the loop from the state

@@ -16,7 +16,9 @@ import signal
 import sys
 from pathlib import Path
 
-from ..sim.params import CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, ParameterError, Repaired
+from ..base.enums import System
+from ..sim.params import (CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, SYSTEMS, Disturbance,
+                          Gains, Options, ParameterError, Repaired)
 
 __all__ = ["main"]
 
@@ -102,12 +104,13 @@ _ACTUATOR_FLAGS = (("--speed-limit", "speed", "bound on |v_c| (m/s); none by def
 
 
 def _add_repaired_flags(parser) -> None:
-    parser.add_argument("--repaired-k0", type=_number, default=Repaired.k0,
-                        help=f"k0 of --controller repaired, < 1/sqrt(2) ({Repaired.k0})")
+    r = Repaired()
+    parser.add_argument("--repaired-k0", type=_number, default=r.k0,
+                        help=f"k0 of --controller repaired, < 1/sqrt(2) ({r.k0})")
     parser.add_argument("--repaired-smooth-width", type=_width_or_none,
-                        default=Repaired.smooth_width,
+                        default=r.smooth_width,
                         help="width of the smoothed |s_theta| of --controller repaired, or "
-                             f"'none' for the surfaces' |s_theta| ({Repaired.smooth_width})")
+                             f"'none' for the surfaces' |s_theta| ({r.smooth_width})")
 
 
 def _add_actuator_flags(parser) -> None:
@@ -128,7 +131,17 @@ def _actuators(args):
         raise UsageError(f"{flag}: {exc}") from None
 
 
+def _options(args) -> Options:
+    """The :class:`Options` of ``run``'s or ``sweep``'s flags (``atol`` follows ``rtol``)."""
+    return Options(dt=args.dt, derivative=args.derivative, system=args.system,
+                   rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
+                   early_exit=getattr(args, "early_exit", None),
+                   repaired=Repaired(k0=args.repaired_k0,
+                                     smooth_width=args.repaired_smooth_width))
+
+
 def _parser() -> _Parser:
+    o, g, d = Options(), Gains(), Disturbance()     # the flags' defaults are the dataclasses'
     p = _Parser(prog="polarsmc", description="Chwa (2004) sliding-mode tracking, reproduced.")
     p.add_argument("--version", action="version", version=f"polarsmc {_version()}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -139,24 +152,24 @@ def _parser() -> _Parser:
     run.add_argument("--reference", type=_triple, help="reference posture RHO,PHI,THETA")
     run.add_argument("--robot", type=_triple, help="robot posture RHO,PHI,THETA")
     run.add_argument("--duration", type=_number, default=None, help="horizon in s (default 30)")
-    run.add_argument("--dt", type=_number, default=1e-3, help="control period in s (1e-3)")
+    run.add_argument("--dt", type=_number, default=o.dt, help=f"control period in s ({o.dt:g})")
     run.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
     run.add_argument("--no-disturbance", action="store_true", help="f = 0")
-    run.add_argument("--disturbance", choices=DISTURBANCE_KINDS, default="gaussian",
-                     help="kind of f (Section IV's gaussian); bounded kinds at 0.5")
-    run.add_argument("--derivative", choices=DERIVATIVES, default="kinematic",
+    run.add_argument("--disturbance", choices=DISTURBANCE_KINDS, default=d.kind,
+                     help=f"kind of f (Section IV's gaussian); bounded kinds at {d.bound:g}")
+    run.add_argument("--derivative", choices=DERIVATIVES, default=o.derivative,
                      help="reading of d/dt|s_theta| in (20)/(33)")
-    run.add_argument("--k0", type=_number, default=1.1, help="k0 > 1 (1.1)")
-    run.add_argument("--controller", choices=CONTROLLERS, default="chwa",
+    run.add_argument("--k0", type=_number, default=g.k0, help=f"k0 > 1 ({g.k0})")
+    run.add_argument("--controller", choices=CONTROLLERS, default=o.controller,
                      help="the paper's (chwa, default), the repaired one (k0 < 1/sqrt 2, "
                           "exact reading) or a comparison controller; with "
                           "--scenario all, the scenarios it applies to (aicardi: 2)")
     _add_repaired_flags(run)
-    run.add_argument("--system", choices=("sampled", "continuous"), default="sampled",
+    run.add_argument("--system", choices=SYSTEMS, default=o.system,
                      help="the law sampled every dt (default), or evaluated at every "
                           "instant and integrated adaptively")
-    run.add_argument("--rtol", type=_number, default=1e-6,
-                     help="relative tolerance of the continuous system (1e-6)")
+    run.add_argument("--rtol", type=_number, default=o.rtol,
+                     help=f"relative tolerance of the continuous system ({o.rtol:g})")
     run.add_argument("--csv", type=Path, help="write the time series to this CSV file")
     run.add_argument("--json", action="store_true", help="print one JSON object per run")
     run.add_argument("--no-limits", action="store_true",
@@ -167,15 +180,17 @@ def _parser() -> _Parser:
                     help="which reference (see polarsmc.studies.regions.MAPS)")
     sw.add_argument("--grid", type=_count, default=50, help="grid points per side (50)")
     sw.add_argument("--headings", type=_count, default=4, help="initial headings (4)")
-    sw.add_argument("--system", choices=("sampled", "continuous"), default="continuous")
-    sw.add_argument("--derivative", choices=DERIVATIVES, default="kinematic")
-    sw.add_argument("--controller", choices=CONTROLLERS, default="chwa",
+    sw.add_argument("--system", choices=SYSTEMS, default=System.CONTINUOUS.label,
+                    help="a map asks about the law itself: continuous by default")
+    sw.add_argument("--derivative", choices=DERIVATIVES, default=o.derivative)
+    sw.add_argument("--controller", choices=CONTROLLERS, default=o.controller,
                     help="the paper's (chwa, default), the repaired one or a comparison "
                          "controller (aicardi: the point map only)")
     _add_repaired_flags(sw)
-    sw.add_argument("--dt", type=_number, default=1e-3, help="control period (s)")
-    sw.add_argument("--rtol", type=_number, default=1e-6, help="continuous system (1e-6)")
-    sw.add_argument("--early-exit", type=_number, default=None,
+    sw.add_argument("--dt", type=_number, default=o.dt, help="control period (s)")
+    sw.add_argument("--rtol", type=_number, default=o.rtol,
+                    help=f"continuous system ({o.rtol:g})")
+    sw.add_argument("--early-exit", type=_number, default=o.early_exit,
                     help="stop a run once settled this long (s); off by default")
     sw.add_argument("--out", type=Path, required=True,
                     help="the table: .parquet (pyarrow) or .csv")
@@ -249,14 +264,10 @@ def _writable_dir(path: Path) -> None:
 def _run(args) -> int:
     from ..sim.arguments import Limits
     from .files import atomic_file
-    from ..sim.params import Disturbance, Gains, Options, Repaired
     from ..sim.simulate import simulate
 
     cases = _cases(args)
-    options = Options(dt=args.dt, derivative=args.derivative, system=args.system,
-                      rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
-                      repaired=Repaired(k0=args.repaired_k0,
-                                        smooth_width=args.repaired_smooth_width))
+    options = _options(args)
     dist = Disturbance(kind="none" if args.no_disturbance else args.disturbance)
     duration = args.duration if args.duration is not None else cases[0].duration
     if args.csv is not None:
@@ -372,17 +383,13 @@ def _executor(args):
 
 def _sweep(args) -> int:
     from .files import atomic_file
-    from ..sim.params import Options, Repaired
     from ..studies.regions import map_verdict, region_map
 
     suffix = args.out.suffix.lower()
     if suffix not in (".parquet", ".csv"):
         raise UsageError(f"--out must end in .parquet or .csv, got {args.out.name!r}")
     _writable_dir(args.out)
-    options = Options(system=args.system, derivative=args.derivative, dt=args.dt,
-                      rtol=args.rtol, atol=args.rtol * 1e-3, early_exit=args.early_exit,
-                      controller=args.controller, repaired=Repaired(k0=args.repaired_k0,
-                                        smooth_width=args.repaired_smooth_width))
+    options = _options(args)
     actuators = _actuators(args)
     from ..laws.kanayama import applies
     from ..model.case import Case

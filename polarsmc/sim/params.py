@@ -21,9 +21,11 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from ..base.enums import Controller, Derivative, DisturbanceKind, Origin, Signum, System
+
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
            "Dixon", "Aicardi", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
-           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "DISTURBANCE_KINDS",
+           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS", "DISTURBANCE_KINDS",
            "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool", "check_choice"]
 
 
@@ -157,7 +159,8 @@ class Switching:
                 f"got {show(self.exit_distance)} <= {show(self.enter_distance)}")
 
 
-DISTURBANCE_KINDS = ("gaussian", "clipped", "none", "constant", "sine", "worst")
+#: The disturbance kinds: :meth:`DisturbanceKind.names`.
+DISTURBANCE_KINDS = DisturbanceKind.names()
 
 
 @dataclass(frozen=True)
@@ -523,11 +526,13 @@ class Actuators:
         return any(getattr(self, f.name) is not None for f in fields(self))
 
 
-CONTROLLERS = ("chwa", "kanayama", "dixon", "aicardi", "repaired")
-DERIVATIVES = ("kinematic", "exact", "backward")
-SIGNUMS = ("sat", "sign")
-ORIGIN_RULES = ("joint", "cartesian", "freeze")
-SYSTEMS = ("sampled", "continuous")
+#: The names each choice of :class:`Options` accepts, from the enums that give the
+#: compiled code its integer codes (:mod:`polarsmc.base.enums`), so they are written once.
+CONTROLLERS = Controller.names()
+DERIVATIVES = Derivative.names()
+SIGNUMS = Signum.names()
+ORIGIN_RULES = Origin.names()
+SYSTEMS = System.names()
 
 MAX_SUBSTEPS = 1000
 
@@ -558,7 +563,7 @@ class Options:
     rho_eps : float
         ``rho_epsilon`` of Section III: below it the reference stops (``v_r = omega_r = 0``),
         and the controller divides by ``max(rho, rho_eps)`` instead of ``rho``.
-    origin : {"joint", "cartesian", "freeze"}
+    origin : {"cartesian", "freeze", "joint"}
         How Section IV's rule "all rates zero for rho_c, rho_r < rho_eps" is read.
         ``"joint"`` (default): the robot is integrated in Cartesian form (10), which has no
         singularity at the origin, and its posture is held only while *both* the robot and the
