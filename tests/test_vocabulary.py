@@ -4,13 +4,16 @@ tolerance are written once, and everything that offers or reads them derives fro
 from __future__ import annotations
 
 import argparse
+import collections
 import functools
+import itertools
 
 import pytest
 
 from polarsmc.base import enums
 from polarsmc.outputs import cli
 from polarsmc.sim import params as P
+from polarsmc.studies import claims
 
 
 def _flags(command):
@@ -97,3 +100,77 @@ def test_cli_options_of_run_and_sweep_are_built_by_one_function():
                                       "--system", "sampled"])
     a, b = cli._options(run), cli._options(sweep)
     assert a == b == P.Options(dt=0.002, rtol=1e-7, atol=1e-10, controller="repaired")
+
+
+# --- claims read their checks by name -------------------------------------------------
+
+def _checks(names, outcomes):
+    return claims.Checks(**{n: (f"statement {n}", ok) for n, ok in zip(names, outcomes)})
+
+
+EVIDENCE = collections.defaultdict(lambda: 0.5)      # every number a rule may format
+
+
+@pytest.mark.parametrize("key", sorted(claims.RULES))
+def test_reordering_the_checks_leaves_every_verdict_unchanged(key):
+    rule = claims.RULES[key]
+    verdicts = set()
+    for outcomes in itertools.product([False, True], repeat=len(rule.names)):
+        c = _checks(rule.names, outcomes)
+        verdict = rule.decide(c, EVIDENCE)
+        verdicts.add(verdict)
+        for order in itertools.permutations(rule.names):
+            assert rule.decide(c.reordered(order), EVIDENCE) == verdict, (outcomes, order)
+    assert len(verdicts) >= 2, "the verdict must depend on the checks"
+    for name in set(rule.names) - set(rule.shown):   # each check it reads matters
+        assert any(rule.decide(_checks(rule.names, o), EVIDENCE) !=
+                   rule.decide(_checks(rule.names, [ok ^ (n == name) for ok, n in
+                                                    zip(o, rule.names)]), EVIDENCE)
+                   for o in itertools.product([False, True], repeat=len(rule.names))), name
+
+
+def test_a_positional_rule_would_be_caught():
+    """The foil: reading by position is what the test above would see change."""
+    c = _checks(("a", "b"), (True, False))
+    first = lambda checks: list(checks.values())[0]   # noqa: E731 - the old habit
+    assert first(c) != first(c.reordered(("b", "a")))
+    assert c.a == c.reordered(("b", "a")).a
+
+
+@pytest.mark.parametrize("key", sorted(claims.RULES))
+def test_a_missing_or_renamed_check_raises(key):
+    rule = claims.RULES[key]
+    for i, name in enumerate(rule.names):
+        renamed = rule.names[:i] + (name + "_renamed",) + rule.names[i + 1:]
+        with pytest.raises(ValueError, match="its rule reads"):
+            claims._claim(key, "claim", "section", _checks(renamed, [True] * len(renamed)),
+                          EVIDENCE)
+        if name in rule.shown:                        # in the ledger, not in the verdict
+            continue
+        raised = False
+        for outcomes in itertools.product([False, True], repeat=len(renamed)):
+            try:
+                rule.decide(_checks(renamed, outcomes), EVIDENCE)
+            except AttributeError as exc:
+                assert repr(name) in str(exc)
+                raised = True
+        assert raised, f"{key}'s rule never reads {name!r}"
+
+
+def test_checks_map_statements_to_outcomes_in_order():
+    c = claims.Checks(b=("second", False), a=("first", True))
+    assert list(c.items()) == [("second", False), ("first", True)]
+    assert c["first"] is True and c.names == ("b", "a")
+    with pytest.raises(ValueError):
+        claims.Checks(items=("x", True))              # would shadow Mapping.items
+    with pytest.raises(ValueError):
+        c.reordered(("a",))
+
+
+def test_a_sentence_states_the_threshold_its_check_uses(monkeypatch):
+    """Each threshold is one constant: changing it changes the sentence too."""
+    monkeypatch.setattr(claims, "LINE_SHARE", 0.9)
+    maps = {"line": {"converged": 0.92, "failed near the origin": 0.1,
+                     "failed farther out": 0.0}, "far-line": {"converged": 1.0}}
+    c = claims._region(maps)
+    assert c.checks.line_map and "at least 90 % of starts converge" in next(iter(c.checks))

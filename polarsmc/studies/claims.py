@@ -3,13 +3,20 @@
 A :class:`Claim` carries the named checks it ran (each a statement about a stated system
 that this build's numbers make true or false), the evidence behind them, and a verdict
 that a rule *computes* from the checks' outcomes: no verdict is typed in beside its
-evidence.  :func:`ledger` runs them all; the book's introduction tabulates the verdicts and
+evidence.  A rule reads its checks by name (:class:`Checks`), never by position, so the
+order in which a claim lists them is only the ledger's order; each threshold is one
+constant, which both the check's sentence and its comparison use.
+
+"Check" here means a claim check, a statement and its outcome; not an argument check
+(:mod:`polarsmc.base.validation`), :meth:`polarsmc.sim.params.Repaired.check` or
+:func:`polarsmc.oracles.symbolic.check_position_law`.  :func:`ledger` runs them all; the book's introduction tabulates the verdicts and
 links each claim to the section with its evidence, and each chapter examines one claim at
 length.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -24,10 +31,136 @@ from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario, scenario5_toward_origin, scenarios
 from ..sim.simulate import simulate
 
-__all__ = ["Claim", "ledger", "ledger_table"]
+__all__ = ["Claim", "Checks", "RULES", "ledger", "ledger_table"]
 
 NO_DISTURBANCE = Disturbance(kind="none")
 CONT = Options(system="continuous")
+
+#: The thresholds of the checks, each written once (the sentences are formatted from them).
+LINE_SHARE = 0.95       #: share of the line map's starts that must converge
+FAR_SHARE = 0.99        #: the same for the line 50 m from the origin
+LARGE_SHARE = 0.8       #: share of the random postures, the weaker check
+N_POSTURES = 200        #: random postures of the large-errors claim
+N_SEEDS = 10            #: seeds of Scenario 2 in the heading-mode claim
+N_TOWARD = 5            #: seeds of the path toward the origin
+NEAR_PI = 0.01          #: |theta_e| within this of pi counts as the saddle's pi (rad)
+TOWARD_DISTANCE = 0.01  #: final distance on the path toward the origin (m)
+TV_SAT = 1e-2           #: TV of v_c with the saturation, below (m/s)
+TV_SIGN = 10.0          #: TV of v_c with the signum, above (m/s)
+TV_RATIO = 1.5          #: [9]'s early TV over the paper's law's, at least
+CHATTER_DECADE = -2     #: chattering index below 10**CHATTER_DECADE (1/s)
+PEAK_SPREAD = 2.0       #: factor within which Scenario 6's peak |u1| may vary with phi_c(0)
+REMARK3_MARGIN = 0.01   #: "passes within" this of |phi_c - theta_c| = pi/2 (rad)
+
+
+def _pct(share: float) -> str:
+    return f"{100 * share:g} %"
+
+
+def _cm(metres: float) -> str:
+    return f"{100 * metres:g} cm"
+
+
+class Checks(Mapping):
+    """A claim's checks, each under a name that its verdict rule reads.
+
+    A check here (a claim check) is a statement about a stated system and whether this
+    build's numbers make it true.  As a mapping, a :class:`Checks` goes from each
+    statement to its outcome, in the order given (the ledger's); a rule reads an outcome
+    by name, as an attribute, so the order changes no verdict, and a name that is not
+    there raises :exc:`AttributeError` instead of reading another check.
+
+    Parameters
+    ----------
+    **named : tuple of (str, bool)
+        Name -> (statement, outcome).
+
+    Examples
+    --------
+    >>> c = Checks(small=("x < 1", 0.5 < 1), big=("x > 2", 0.5 > 2))
+    >>> c.small, c.big, list(c.values())
+    (True, False, [True, False])
+    >>> c.huge
+    Traceback (most recent call last):
+    ...
+    AttributeError: no check named 'huge'; the checks are ('small', 'big')
+    """
+
+    def __init__(self, **named):
+        clash = [n for n in named if hasattr(Mapping, n) or n.startswith("_")]
+        if clash:
+            raise ValueError(f"check names must not shadow the mapping's methods: {clash}")
+        self._named = {n: (str(text), bool(ok)) for n, (text, ok) in named.items()}
+        self._by_text = {text: ok for text, ok in self._named.values()}
+        if len(self._by_text) != len(self._named):
+            raise ValueError("two checks share a statement")
+
+    def __getattr__(self, name):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        try:
+            return self._named[name][1]
+        except KeyError:
+            raise AttributeError(f"no check named {name!r}; the checks are "
+                                 f"{self.names}") from None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The checks' names, in order."""
+        return tuple(self._named)
+
+    def reordered(self, names) -> Checks:
+        """The same checks in the order of ``names`` (all of them, each once)."""
+        if sorted(names) != sorted(self._named):
+            raise ValueError(f"{names} is not an order of {self.names}")
+        return Checks(**{n: self._named[n] for n in names})
+
+    def __getitem__(self, text) -> bool:
+        return self._by_text[text]
+
+    def __iter__(self):
+        return iter(self._by_text)
+
+    def __len__(self) -> int:
+        return len(self._by_text)
+
+    def __repr__(self) -> str:
+        return f"Checks({', '.join(f'{n}={ok}' for n, (_, ok) in self._named.items())})"
+
+
+@dataclass(frozen=True)
+class _Rule:
+    names: tuple[str, ...]                  #: the checks the claim must run
+    decide: Callable[[Checks, dict], str]   #: (checks, evidence) -> verdict
+    shown: tuple[str, ...] = ()             #: of ``names``, those the verdict ignores
+
+
+#: Claim key -> its verdict rule: the names of the checks the claim runs and the
+#: function of the checks and the claim's evidence that returns the verdict.
+RULES: dict[str, _Rule] = {}
+
+
+def _rule(key: str, *names: str, shown: tuple[str, ...] = ()):
+    def register(decide):
+        RULES[key] = _Rule(names, decide, shown)
+        return decide
+    return register
+
+
+def _all_hold(key: str, *names: str) -> None:
+    """Register the rule "holds if every check is true, else fails" for ``key``."""
+    def decide(c: Checks, ev: dict) -> str:
+        return "holds" if all(getattr(c, n) for n in names) else "fails"
+    _rule(key, *names)(decide)
+
+
+def _claim(key: str, claim: str, section: str, checks: Checks, evidence: dict) -> Claim:
+    """The :class:`Claim` whose verdict :data:`RULES` computes from ``checks``."""
+    rule = RULES[key]
+    if set(checks.names) != set(rule.names):
+        raise ValueError(f"claim {key!r} ran the checks {checks.names}; its rule reads "
+                         f"{rule.names}")
+    return Claim(key, claim, section, checks, rule.decide(checks, evidence), evidence)
 
 
 @dataclass(frozen=True)
@@ -42,8 +175,9 @@ class Claim:
         What the paper claims, in our words (MyST Markdown, math allowed).
     section : str
         The book's label of the section that examines it.
-    checks : dict
-        Each check's statement and whether this build's numbers make it true.
+    checks : Checks
+        Each check's statement and whether this build's numbers make it true, under the
+        name its rule reads (:data:`RULES`).
     verdict : str
         Computed from ``checks`` by the claim's rule.
     evidence : dict
@@ -53,15 +187,13 @@ class Claim:
     key: str
     claim: str
     section: str
-    checks: dict
+    checks: Checks
     verdict: str
     evidence: dict = field(default_factory=dict)
 
 
 def _summary(result):
-    import pandas as pd
-
-    return pd.DataFrame(result.summary_records()).set_index("label")
+    return result.summary().set_index("label")
 
 
 def _converged(options, disturbance=NO_DISTURBANCE, cases=None):
@@ -70,30 +202,32 @@ def _converged(options, disturbance=NO_DISTURBANCE, cases=None):
     return res, CONVERGED.met(_summary(res)).to_numpy()
 
 
-def _theorem1(maps):
-    checks = {
-        "kinematic reading, sampled 1 ms: all six converge":
-            bool(_converged(Options())[1].all()),
-        "kinematic reading, continuous time: all six converge":
-            bool(_converged(CONT)[1].all()),
-        "exact reading (20) as printed, continuous time: all six converge":
-            bool(_converged(replace(CONT, derivative="exact"))[1].all()),
-        "continuous time, line map: at least 95 % of starts converge":
-            maps["line"]["converged"] >= 0.95,
-    }
-    kin = list(checks.values())
-    if all(kin):
-        verdict = "holds"
-    elif kin[0] and kin[1] and not kin[2]:
+@_rule("theorem1", "sampled", "continuous", "exact", "line_map")
+def _theorem1_verdict(c: Checks, ev: dict) -> str:
+    if c.sampled and c.continuous and c.exact and c.line_map:
+        return "holds"
+    if c.sampled and c.continuous and not c.exact:
         verdict = ("the scenarios converge only under the kinematic reading, which the "
                    "proof does not cover; ")
-        verdict += ("and from most starts of the line map" if kin[3] else
-                    f"and from {maps['line']['converged']:.0%} of the line map's starts")
-    else:
-        verdict = "fails"
-    return Claim("theorem1", "Theorem 1: $\\rho_e, \\phi_e \\to 0$ and $\\theta_e$ bounded",
-                 "theorem1-lyapunov", checks, verdict,
-                 {"line map converged": maps["line"]["converged"]})
+        return verdict + ("and from most starts of the line map" if c.line_map else
+                          f"and from {ev['line map converged']:.0%} of the line map's "
+                          "starts")
+    return "fails"
+
+
+def _theorem1(maps):
+    line = maps["line"]["converged"]
+    checks = Checks(
+        sampled=("kinematic reading, sampled 1 ms: all six converge",
+                 _converged(Options())[1].all()),
+        continuous=("kinematic reading, continuous time: all six converge",
+                    _converged(CONT)[1].all()),
+        exact=("exact reading (20) as printed, continuous time: all six converge",
+               _converged(replace(CONT, derivative="exact"))[1].all()),
+        line_map=("continuous time, line map: at least "
+                  f"{_pct(LINE_SHARE)} of starts converge", line >= LINE_SHARE))
+    return _claim("theorem1", "Theorem 1: $\\rho_e, \\phi_e \\to 0$ and $\\theta_e$ bounded",
+                  "theorem1-lyapunov", checks, {"line map converged": line})
 
 
 def _on_reference(v_r, n_surface=True):
@@ -105,54 +239,72 @@ def _on_reference(v_r, n_surface=True):
     return float(r.summary()["heading_error"].iloc[0])
 
 
+_all_hold("heading", "forward", "saddle")
+
+
 def _heading(S):
     forward = ["Scenario 1", "Scenario 3", "Scenario 5", "Scenario 6"]
     h = S.loc[forward, "heading_error"].abs()
     saddle = _on_reference(5.0)
-    checks = {"final $|\\theta_e| < 0.02$ rad in Scenarios 1, 3, 5, 6":
-              bool((h < CONVERGED.heading).all()),
-              "from $\\theta_e(0) = \\pi - 0.01$ on a $v_r = 5$ line, $\\theta_e \\to 0$":
-              abs(saddle) < CONVERGED.heading}
-    verdict = "holds" if all(checks.values()) else "fails"
-    return Claim("heading", "$\\theta_e \\to 0$ for $v_r \\ge 0$ (analysis of (31))",
-                 "heading-saddle", checks, verdict,
-                 {"largest final |theta_e| (rad)": float(h.max()),
-                  "final theta_e from the saddle (rad)": saddle})
+    checks = Checks(
+        forward=(f"final $|\\theta_e| < {CONVERGED.heading:g}$ rad in Scenarios 1, 3, 5, 6",
+                 (h < CONVERGED.heading).all()),
+        saddle=("from $\\theta_e(0) = \\pi - 0.01$ on a $v_r = 5$ line, $\\theta_e \\to 0$",
+                abs(saddle) < CONVERGED.heading))
+    return _claim("heading", "$\\theta_e \\to 0$ for $v_r \\ge 0$ (analysis of (31))",
+                  "heading-saddle", checks,
+                  {"largest final |theta_e| (rad)": float(h.max()),
+                   "final theta_e from the saddle (rad)": saddle})
+
+
+_all_hold("nsurface", "without_n", "with_n")
 
 
 def _n_surface(S):
     no_n = simulate(scenario(4), switching=Switching(n_surface=False),
                     record_interval=None).summary_records()[0]
-    checks = {"Scenario 4 with (17): final $|\\theta_e|$ within 0.01 rad of $\\pi$":
-              bool(abs(abs(no_n["heading_error"]) - np.pi) < 0.01),
-              "Scenario 4 with (32): final $|\\theta_e| < 0.02$ rad":
-              bool(abs(S.loc["Scenario 4", "heading_error"]) < CONVERGED.heading)}
-    verdict = "holds" if all(checks.values()) else "fails"
-    return Claim("nsurface", "for $v_r < 0$: (17) gives $\\theta_e \\to \\pi$, "
-                 "the $N$-surface (32) gives $\\theta_e \\to 0$", "heading-saddle", checks,
-                 verdict, {"final theta_e with (17) (rad)": no_n["heading_error"]})
+    checks = Checks(
+        without_n=("Scenario 4 with (17): final $|\\theta_e|$ within "
+                   f"{NEAR_PI:g} rad of $\\pi$",
+                   abs(abs(no_n["heading_error"]) - np.pi) < NEAR_PI),
+        with_n=(f"Scenario 4 with (32): final $|\\theta_e| < {CONVERGED.heading:g}$ rad",
+                abs(S.loc["Scenario 4", "heading_error"]) < CONVERGED.heading))
+    return _claim("nsurface", "for $v_r < 0$: (17) gives $\\theta_e \\to \\pi$, "
+                  "the $N$-surface (32) gives $\\theta_e \\to 0$", "heading-saddle", checks,
+                  {"final theta_e with (17) (rad)": no_n["heading_error"]})
+
+
+@_rule("headingmode", "literal", "braking")
+def _heading_mode_verdict(c: Checks, ev: dict) -> str:
+    if c.literal and c.braking:
+        return "holds"
+    if c.braking:
+        return (f"holds only with our braking change to (35) (literal: "
+                f"{ev['seeds converged, literal (35)']} of {N_SEEDS})")
+    return "fails"
 
 
 def _heading_mode():
-    import pandas as pd
-
     out = {}
     for brake in (False, True):
-        res = simulate([scenario(2)] * 10, seed=list(range(10)),
+        res = simulate([scenario(2)] * N_SEEDS, seed=list(range(N_SEEDS)),
                        switching=Switching(brake=brake), record_interval=None)
-        out[brake] = int(AT_POINT.met(pd.DataFrame(res.summary_records())).sum())
-    checks = {"literal (35): 10 of 10 seeds within 5 cm and 0.01 rad": out[False] == 10,
-              "braking heading mode: 10 of 10 seeds": out[True] == 10}
-    if all(checks.values()):
-        verdict = "holds"
-    elif out[True] == 10:
-        verdict = f"holds only with our braking change to (35) (literal: {out[False]} of 10)"
-    else:
-        verdict = "fails"
-    return Claim("headingmode", "heading control at a fixed point after position control "
-                 "(Table I, Fig. 2)", "heading-table1", checks, verdict,
-                 {"seeds converged, literal (35)": out[False],
-                  "seeds converged, braking": out[True]})
+        out[brake] = int(AT_POINT.met(res.summary()).sum())
+    at = f"within {_cm(AT_POINT.distance)} and {AT_POINT.heading:g} rad"
+    checks = Checks(
+        literal=(f"literal (35): {N_SEEDS} of {N_SEEDS} seeds {at}", out[False] == N_SEEDS),
+        braking=(f"braking heading mode: {N_SEEDS} of {N_SEEDS} seeds",
+                 out[True] == N_SEEDS))
+    return _claim("headingmode", "heading control at a fixed point after position control "
+                  "(Table I, Fig. 2)", "heading-table1", checks,
+                  {"seeds converged, literal (35)": out[False],
+                   "seeds converged, braking": out[True]})
+
+
+@_rule("chattering", "saturation", "signum")
+def _chattering_verdict(c: Checks, ev: dict) -> str:
+    return ("holds without disturbance; the signum version chatters"
+            if c.saturation and c.signum else "fails")
 
 
 def _chattering():
@@ -161,14 +313,21 @@ def _chattering():
         r = simulate(scenario(4), options=Options(signum=signum), disturbance=NO_DISTURBANCE,
                      record_interval=1e-3)
         tv[signum] = total_variation(r["v"][0][r.time >= 10])
-    checks = {"saturation, $f = 0$: TV of $v_c$ over the last 20 s below 0.01 m/s":
-              tv["sat"] < 1e-2,
-              "signum, $f = 0$: TV of $v_c$ above 10 m/s": tv["sign"] > 10}
-    verdict = ("holds without disturbance; the signum version chatters"
-               if all(checks.values()) else "fails")
-    return Claim("chattering", "no chattering with saturation (Section IV)",
-                 "repro-chattering", checks, verdict,
-                 {"TV of v, last 20 s, saturation": tv["sat"], "... signum": tv["sign"]})
+    checks = Checks(
+        saturation=("saturation, $f = 0$: TV of $v_c$ over the last 20 s below "
+                    f"{TV_SAT:g} m/s", tv["sat"] < TV_SAT),
+        signum=(f"signum, $f = 0$: TV of $v_c$ above {TV_SIGN:g} m/s", tv["sign"] > TV_SIGN))
+    return _claim("chattering", "no chattering with saturation (Section IV)",
+                  "repro-chattering", checks,
+                  {"TV of v, last 20 s, saturation": tv["sat"], "... signum": tv["sign"]})
+
+
+@_rule("vibration", "converges", "transient", "afterwards")
+def _vibration_verdict(c: Checks, ev: dict) -> str:
+    if c.converges and c.transient:
+        return ("holds in the transient, against our reconstruction of [9]; "
+                + ("neither vibrates afterwards" if c.afterwards else "[9] keeps vibrating"))
+    return "fails against our reconstruction of [9]"
 
 
 def _vibration():
@@ -182,22 +341,29 @@ def _vibration():
              for n, r in runs.items()}
     late = {n: chattering_index(r, after=20.0) for n, r in runs.items()}
     ratio = early["dixon"] / early["chwa"]
-    checks = {"continuous, $f = 0$: the paper's law converges on the line, the circle "
-              "and the path toward the origin":
-              bool(CONVERGED.met(runs["chwa"].summary()).all()),
-              "TV of $v$ over the first 5 s: [9] (our reconstruction) at least 1.5 times "
-              "the paper's law's on all three": bool((ratio >= 1.5).all()),
-              "chattering index over the last 10 s below $10^{-2}$ s$^{-1}$ for both":
-              bool(max(late["chwa"].max(), late["dixon"].max()) < 1e-2)}
-    c = list(checks.values())
-    if c[0] and c[1]:
-        verdict = ("holds in the transient, against our reconstruction of [9]; "
-                   + ("neither vibrates afterwards" if c[2] else "[9] keeps vibrating"))
-    else:
-        verdict = "fails against our reconstruction of [9]"
-    return Claim("vibration", "velocities do not vibrate as in [9] (line, circle, path "
-                 "toward the origin)", "comparison-verdict", checks, verdict,
-                 {"TV ratio [9] / paper, first 5 s": [float(x) for x in ratio]})
+    checks = Checks(
+        converges=("continuous, $f = 0$: the paper's law converges on the line, the circle "
+                   "and the path toward the origin", CONVERGED.met(runs["chwa"].summary()).all()),
+        transient=("TV of $v$ over the first 5 s: [9] (our reconstruction) at least "
+                   f"{TV_RATIO:g} times the paper's law's on all three",
+                   (ratio >= TV_RATIO).all()),
+        afterwards=("chattering index over the last 10 s below "
+                    f"$10^{{{CHATTER_DECADE}}}$ s$^{{-1}}$ for both",
+                    max(late["chwa"].max(), late["dixon"].max()) < 10.0 ** CHATTER_DECADE))
+    return _claim("vibration", "velocities do not vibrate as in [9] (line, circle, path "
+                  "toward the origin)", "comparison-verdict", checks,
+                  {"TV ratio [9] / paper, first 5 s": [float(x) for x in ratio]})
+
+
+@_rule("remark1", "scenario6", "bounded", "independent")
+def _remark1_verdict(c: Checks, ev: dict) -> str:
+    if c.scenario6 and c.bounded and c.independent:
+        return "holds"
+    if c.scenario6:
+        return ("$s$ is finite at the origin, but the law grows like $1/\\rho_c$; "
+                "Scenario 6 converges through the regularisation, its peak input "
+                f"varying {ev['peak u1 spread']:.0f}-fold with $\\phi_c(0)$")
+    return "fails"
 
 
 def _remark1(S):
@@ -220,121 +386,145 @@ def _remark1(S):
            for p in np.linspace(-np.pi, np.pi, 8, endpoint=False)]
     peak = simulate(six, disturbance=NO_DISTURBANCE, record_interval=None).summary()
     spread = float(peak["peak_u1"].max() / peak["peak_u1"].min())
-    checks = {"Scenario 6 (robot at the origin) converges, regularised law":
-              bool(S.loc["Scenario 6", "position_error"] < CONVERGED.distance),
-              "the law's $|u|$ stays bounded as $\\rho_c \\to 0$ ($\\rho_\\varepsilon \\to 0$)":
-              slope > -0.5,
-              "Scenario 6's peak $|u_1|$ independent of the arbitrary $\\phi_c(0)$ "
-              "(within a factor 2)": spread < 2.0}
-    c = list(checks.values())
-    if all(c):
-        verdict = "holds"
-    elif c[0]:
-        verdict = ("$s$ is finite at the origin, but the law grows like $1/\\rho_c$; "
-                   "Scenario 6 converges through the regularisation, its peak input "
-                   f"varying {spread:.0f}-fold with $\\phi_c(0)$")
-    else:
-        verdict = "fails"
-    return Claim("remark1", "Remark 1: no singularity at the origin; Scenario 6 starts "
-                 "there", "surfaces-remark1-law", checks, verdict,
-                 {"log-log slope of |u|": slope, "peak u1 spread": spread})
+    checks = Checks(
+        scenario6=("Scenario 6 (robot at the origin) converges, regularised law",
+                   S.loc["Scenario 6", "position_error"] < CONVERGED.distance),
+        bounded=("the law's $|u|$ stays bounded as $\\rho_c \\to 0$ "
+                 "($\\rho_\\varepsilon \\to 0$)", slope > -0.5),
+        independent=("Scenario 6's peak $|u_1|$ independent of the arbitrary $\\phi_c(0)$ "
+                     f"(within a factor {PEAK_SPREAD:g})", spread < PEAK_SPREAD))
+    return _claim("remark1", "Remark 1: no singularity at the origin; Scenario 6 starts "
+                  "there", "surfaces-remark1-law", checks,
+                  {"log-log slope of |u|": slope, "peak u1 spread": spread})
+
+
+@_rule("remark2", "gaussian", "worst", "signum")
+def _remark2_verdict(c: Checks, ev: dict) -> str:
+    if c.gaussian and c.worst and not c.signum:
+        return "holds over 120 s; the signum version does not stay bounded"
+    return "holds" if c.gaussian and c.worst and c.signum else "fails"
 
 
 def _remark2():
-    checks = {"saturation, Gaussian: errors within their first-30 s envelope for 120 s":
-              all(stays_bounded(Options(), Disturbance()).values()),
-              "saturation, worst case at the bound: the same":
-              all(stays_bounded(Options(), Disturbance(kind="worst")).values()),
-              "signum, Gaussian: the same":
-              all(stays_bounded(Options(signum="sign"), Disturbance()).values())}
-    c = list(checks.values())
-    verdict = ("holds over 120 s; the signum version does not stay bounded"
-               if c[0] and c[1] and not c[2] else "holds" if all(c) else "fails")
-    return Claim("remark2", "Remark 2: with saturation, bounded errors",
-                 "theorem1-remark2", checks, verdict)
+    checks = Checks(
+        gaussian=("saturation, Gaussian: errors within their first-30 s envelope for 120 s",
+                  all(stays_bounded(Options(), Disturbance()).values())),
+        worst=("saturation, worst case at the bound: the same",
+               all(stays_bounded(Options(), Disturbance(kind="worst")).values())),
+        signum=("signum, Gaussian: the same",
+                all(stays_bounded(Options(signum="sign"), Disturbance()).values())))
+    return _claim("remark2", "Remark 2: with saturation, bounded errors",
+                  "theorem1-remark2", checks, {})
+
+
+_all_hold("remark3", "passes_near", "converge")
 
 
 def _remark3(six, S):
     margin = remark3_margin(six)
-    checks = {"runs pass within 0.01 rad of $|\\phi_c - \\theta_c| = \\pi/2$":
-              margin < 0.01,
-              "all six converge": bool((S.status == "ok").all())}
-    return Claim("remark3", "Remark 3: no constraint on $|\\phi_c - \\theta_c|$ as in "
-                 "{cite:t}`yang1999`", "scenarios-remark3", checks,
-                 "holds" if all(checks.values()) else "fails",
-                 {"smallest | |phi_c - theta_c| - pi/2 | (rad)": margin})
+    checks = Checks(
+        passes_near=(f"runs pass within {REMARK3_MARGIN:g} rad of "
+                     "$|\\phi_c - \\theta_c| = \\pi/2$", margin < REMARK3_MARGIN),
+        converge=("all six converge", (S.status == "ok").all()))
+    return _claim("remark3", "Remark 3: no constraint on $|\\phi_c - \\theta_c|$ as in "
+                  "{cite:t}`yang1999`", "scenarios-remark3", checks,
+                  {"smallest | |phi_c - theta_c| - pi/2 | (rad)": margin})
+
+
+_all_hold("scenario4", "follows")
 
 
 def _scenario4(six):
     ev = follows_negative_speed(six, 3)
-    checks = {"after the transient, $v_c$ stays within the tolerance of $v_r = -12$ m/s":
-              bool(ev["holds"])}
-    return Claim("scenario4", "Scenario 4: $v_c$ follows the negative $v_r$",
-                 "scenarios-4", checks, "holds" if ev["holds"] else "fails", ev)
+    checks = Checks(follows=("after the transient, $v_c$ stays within the tolerance of "
+                             "$v_r = -12$ m/s", ev["holds"]))
+    return _claim("scenario4", "Scenario 4: $v_c$ follows the negative $v_r$",
+                  "scenarios-4", checks, ev)
+
+
+@_rule("scenario5", "as_printed", "turned")
+def _scenario5_verdict(c: Checks, ev: dict) -> str:
+    if c.as_printed:
+        return "holds"
+    return ("fails as printed (the reference recedes); holds with $\\theta_r(0)$ turned "
+            "by $\\pi$" if c.turned else "fails")
 
 
 def _scenario5(six):
-    import pandas as pd
+    toward = simulate([scenario5_toward_origin()] * N_TOWARD, seed=list(range(N_TOWARD)),
+                      record_interval=None).summary()
+    checks = Checks(
+        as_printed=("as printed, $\\rho_r$ decreases at some time",
+                    not bool(np.all(np.diff(six["rho_r"][4]) > 0))),
+        turned=(f"with $\\theta_r(0)$ turned by $\\pi$: {N_TOWARD} seeds end within "
+                f"{_cm(TOWARD_DISTANCE)}", (toward.position_error < TOWARD_DISTANCE).all()))
+    return _claim("scenario5", "Scenario 5: a path toward the origin", "scenarios-5",
+                  checks, {"largest final distance, toward the origin (m)":
+                           float(toward.position_error.max())})
 
-    toward = pd.DataFrame(simulate([scenario5_toward_origin()] * 5, seed=list(range(5)),
-                                   record_interval=None).summary_records())
-    checks = {"as printed, $\\rho_r$ decreases at some time":
-              not bool(np.all(np.diff(six["rho_r"][4]) > 0)),
-              "with $\\theta_r(0)$ turned by $\\pi$: 5 seeds end within 1 cm":
-              bool((toward.position_error < 0.01).all())}
-    c = list(checks.values())
-    verdict = ("holds" if c[0] else
-               "fails as printed (the reference recedes); holds with $\\theta_r(0)$ turned "
-               "by $\\pi$" if c[1] else "fails")
-    return Claim("scenario5", "Scenario 5: a path toward the origin", "scenarios-5",
-                 checks, verdict,
-                 {"largest final distance, toward the origin (m)":
-                  float(toward.position_error.max())})
+
+@_rule("region", "line_map", "near_origin", "far_line")
+def _region_verdict(c: Checks, ev: dict) -> str:
+    if c.line_map and c.near_origin:
+        return "holds"
+    verdict = (f"fails in continuous time: {ev['line map converged']:.0%} of the line map "
+               "converges, and the failing starts are not closer to the origin")
+    if c.far_line:
+        verdict += (f"; the same line 50 m away converges from "
+                    f"{ev['far-line map converged']:.0%}, "
+                    "so the failures come from the reference's passage near the origin")
+    return verdict
 
 
 def _region(maps):
     line, far = maps["line"], maps["far-line"]
-    checks = {"continuous time, line map: at least 95 % of starts converge":
-              line["converged"] >= 0.95,
-              "failures concentrated near the origin (a larger failing share within 5 m)":
-              line["failed near the origin"] > line["failed farther out"],
-              "the same line 50 m from the origin: at least 99 % converge":
-              far["converged"] >= 0.99}
-    c = list(checks.values())
-    if all(c[:2]):
-        verdict = "holds"
-    else:
-        verdict = (f"fails in continuous time: {line['converged']:.0%} of the line map "
-                   "converges, and the failing starts are not closer to the origin")
-        if c[2]:
-            verdict += (f"; the same line 50 m away converges from {far['converged']:.0%}, "
-                        "so the failures come from the reference's passage near the origin")
-    return Claim("region", "convergence from any initial posture but a small region around "
-                 "the origin", "region-verdict", checks, verdict,
-                 {"line map converged": line["converged"],
-                  "far-line map converged": far["converged"]})
+    checks = Checks(
+        line_map=(f"continuous time, line map: at least {_pct(LINE_SHARE)} of starts converge",
+                  line["converged"] >= LINE_SHARE),
+        near_origin=("failures concentrated near the origin (a larger failing share "
+                     "within 5 m)", line["failed near the origin"] > line["failed farther out"]),
+        far_line=("the same line 50 m from the origin: at least "
+                  f"{_pct(FAR_SHARE)} converge", far["converged"] >= FAR_SHARE))
+    return _claim("region", "convergence from any initial posture but a small region around "
+                  "the origin", "region-verdict", checks,
+                  {"line map converged": line["converged"],
+                   "far-line map converged": far["converged"]})
+
+
+@_rule("large", "all_converge", "most_converge", "sampled", shown=("sampled",))
+def _large_verdict(c: Checks, ev: dict) -> str:
+    if c.all_converge:
+        return "holds"
+    return (f"holds for {ev['continuous']:.0%} of {N_POSTURES} random postures in "
+            f"continuous time ({ev['sampled']:.0%} for the 1 kHz controller), "
+            "not all" if c.most_converge else "fails")
 
 
 def _large_errors():
-    postures = random_postures(200, seed=2004)
+    postures = random_postures(N_POSTURES, seed=2004)
     ref = scenario(1).reference
     share = {}
     for name, opt in (("continuous", replace(CONT, early_exit=2.0)),
                       ("sampled", Options(early_exit=2.0))):
         share[name] = initial_posture_study(ref, postures, options=opt, seed=7,
                                             label="mc")["converged"]
-    checks = {"continuous time: all of 200 random postures converge":
-              share["continuous"] == 1.0,
-              "continuous time: at least 80 % converge": share["continuous"] >= 0.8,
-              "sampled 1 ms: at least as many as in continuous time":
-              share["sampled"] >= share["continuous"]}
-    c = list(checks.values())
-    verdict = ("holds" if c[0] else
-               f"holds for {share['continuous']:.0%} of 200 random postures in "
-               f"continuous time ({share['sampled']:.0%} for the 1 kHz controller), "
-               "not all" if c[1] else "fails")
-    return Claim("large", "large initial errors are tolerated", "beyond-large", checks,
-                 verdict, {"continuous": share["continuous"], "sampled": share["sampled"]})
+    checks = Checks(
+        all_converge=(f"continuous time: all of {N_POSTURES} random postures converge",
+                      share["continuous"] == 1.0),
+        most_converge=(f"continuous time: at least {_pct(LARGE_SHARE)} converge",
+                       share["continuous"] >= LARGE_SHARE),
+        sampled=("sampled 1 ms: at least as many as in continuous time",
+                 share["sampled"] >= share["continuous"]))
+    return _claim("large", "large initial errors are tolerated", "beyond-large", checks,
+                  {"continuous": share["continuous"], "sampled": share["sampled"]})
+
+
+@_rule("disturbances", "bounded", "accurate")
+def _disturbances_verdict(c: Checks, met: dict) -> str:
+    if c.bounded and c.accurate:
+        return "holds"
+    return ("bounded, but not to the paper's accuracy: "
+            + ", ".join(f"{k} {v} of 6" for k, v in met.items()) if c.bounded else "fails")
 
 
 def _disturbances():
@@ -345,15 +535,13 @@ def _disturbances():
     for name, d in kinds.items():
         res, ok = _converged(CONT, d)
         status[name], met[name] = all(s == "ok" for s in res.status), int(ok.sum())
-    checks = {"bounded classes at $f_m = 0.5$: no run diverges": all(status.values()),
-              "bounded classes at $f_m = 0.5$: all six meet 5 cm / 0.02 rad":
-              all(m == 6 for m in met.values())}
-    c = list(checks.values())
-    verdict = ("holds" if all(c) else
-               "bounded, but not to the paper's accuracy: "
-               + ", ".join(f"{k} {v} of 6" for k, v in met.items()) if c[0] else "fails")
-    return Claim("disturbances", "bounded disturbances are tolerated (Assumption 1)",
-                 "beyond-disturbances", checks, verdict, met)
+    at = f"$f_m = {Disturbance().bound:g}$"
+    checks = Checks(
+        bounded=(f"bounded classes at {at}: no run diverges", all(status.values())),
+        accurate=(f"bounded classes at {at}: all six meet {_cm(CONVERGED.distance)} / "
+                  f"{CONVERGED.heading:g} rad", all(m == 6 for m in met.values())))
+    return _claim("disturbances", "bounded disturbances are tolerated (Assumption 1)",
+                  "beyond-disturbances", checks, met)
 
 
 def ledger(seed: int = 0) -> list[Claim]:

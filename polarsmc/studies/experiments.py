@@ -30,12 +30,16 @@ from ..laws.surfaces import switch
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
            "initial_posture_study", "sweep", "verdict", "determinant_along", "g_along",
-           "remark3_margin", "follows_negative_speed", "parallel_summary", "lyapunov_along", "lyapunov_rises", "stays_bounded"]
+           "remark3_margin", "follows_negative_speed", "run_tasks", "parallel_summary", "lyapunov_along", "lyapunov_rises", "stays_bounded"]
 
 
 @dataclass(frozen=True)
 class Tolerance:
     """A convergence criterion on the final errors.
+
+    The defaults are the settling tolerances of :class:`~polarsmc.sim.params.Options`
+    (``settle_distance``, ``settle_heading``), so "converged" and "settled" share one
+    definition of 5 cm and 0.02 rad.
 
     Parameters
     ----------
@@ -43,10 +47,15 @@ class Tolerance:
         Largest final planar distance to the reference (m).
     heading : float
         Largest final ``|theta_e|`` (rad).
+
+    Examples
+    --------
+    >>> Tolerance() == CONVERGED, CONVERGED.distance == Options().settle_distance
+    (True, True)
     """
 
-    distance: float = 0.05
-    heading: float = 0.02
+    distance: float = Options().settle_distance
+    heading: float = Options().settle_heading
 
     def met(self, summary):
         """Which runs of a summary ended ``ok`` within the tolerance (see
@@ -57,9 +66,9 @@ class Tolerance:
 
 
 #: The book's criterion for "converged": within 5 cm and 0.02 rad at the end.
-CONVERGED = Tolerance(0.05, 0.02)
+CONVERGED = Tolerance()
 #: For the fixed point of Scenario 2, where the heading controller has the last word.
-AT_POINT = Tolerance(0.05, 0.01)
+AT_POINT = Tolerance(heading=0.01)
 #: Scenario 4's check that v_c follows the negative v_r: after ``t_after`` s v_c < 0, and
 #: at the end within ``tolerance`` m/s of v_r.
 SCENARIO4_SPEED = {"t_after": 5.0, "tolerance": 0.05}
@@ -115,13 +124,11 @@ def initial_posture_study(reference, postures, *, options: Options | None = None
         ``converged`` column), and the shares ``converged``, ``failed`` (diverged or
         singular) and the ``median_settling_time`` of the converged runs.
     """
-    import pandas as pd
-
     cases = [Case(reference=reference, robot=p, label=f"{label}{i}")
              for i, p in enumerate(postures)]
     result = simulate(cases, seed=seed, options=options, disturbance=disturbance,
                       record_interval=None)
-    summary = pd.DataFrame(result.summary_records())
+    summary = result.summary()
     ok = tolerance.met(summary)
     summary["converged"] = ok
     return {"cases": cases, "result": result, "summary": summary,
@@ -181,7 +188,7 @@ def sweep(variants: dict, *, cases=None, seed=0, tolerance: Tolerance = CONVERGE
         kw = dict(kw)
         res = simulate(kw.pop("cases", base), seed=kw.pop("seed", seed), record_interval=None,
                        **kw)
-        rows[name] = verdict(pd.DataFrame(res.summary_records()), tolerance)
+        rows[name] = verdict(res.summary(), tolerance)
     return pd.DataFrame(rows).T
 
 
@@ -394,6 +401,52 @@ def follows_negative_speed(result, run: int, *, t_after: float = SCENARIO4_SPEED
     return {"negative_after": negative, "final_gap": gap, "holds": negative and gap < tolerance}
 
 
+def run_tasks(function, tasks, *, executor=None, done=None) -> list:
+    """``[function(*task) for task in tasks]``, each task on ``executor`` if one is given.
+
+    The results come back in the order of ``tasks`` whoever computes them, so a study
+    that splits its work into seeded tasks gets the same table in-process, on a process
+    pool or on a dask cluster.
+
+    Parameters
+    ----------
+    function : callable
+        A module-level function (so that a process pool can pickle it).
+    tasks : list of tuple
+        The positional arguments of each call.
+    executor : concurrent.futures.Executor, optional
+        Runs every task at once (``submit``); default: one after the other, here.
+    done : callable, optional
+        Called with each task once its result is in, in the order of ``tasks`` (e.g. to
+        advance a progress bar).
+
+    Returns
+    -------
+    list
+        The results, in the order of ``tasks``.
+
+    Examples
+    --------
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> with ThreadPoolExecutor(2) as pool:
+    ...     run_tasks(pow, [(2, 3), (3, 2)], executor=pool)
+    [8, 9]
+    """
+    out = []
+    if executor is None:
+        for task in tasks:
+            out.append(function(*task))
+            if done is not None:
+                done(task)
+        return out
+    futures = [executor.submit(function, *task) for task in tasks]
+    for future, task in zip(futures, tasks):
+        out.append(future.result())
+        if done is not None:
+            done(task)
+    return out
+
+
 def _summary_chunk(cases, seeds, kwargs):
     """One task of :func:`parallel_summary` (a module-level function, so it pickles)."""
     res = simulate(cases, seed=list(seeds), record_interval=None, **kwargs)
@@ -442,18 +495,8 @@ def parallel_summary(cases, *, executor=None, chunk: int = 2000, seed=0, progres
     seeds = as_seed_sequences(seed, len(cases))
     bounds = [(a, min(a + chunk, len(cases))) for a in range(0, len(cases), chunk)]
     tasks = [(cases[a:b], seeds[a:b], kwargs) for a, b in bounds]
-    rows = []
-    if executor is None:
-        for task in tasks:
-            rows.extend(_summary_chunk(*task))
-            if progress is not None:
-                progress(len(task[0]))
-    else:
-        futures = [executor.submit(_summary_chunk, *task) for task in tasks]
-        for future, task in zip(futures, tasks):
-            rows.extend(future.result())
-            if progress is not None:
-                progress(len(task[0]))
-    frame = pd.DataFrame(rows)
+    done = None if progress is None else (lambda task: progress(len(task[0])))
+    chunks = run_tasks(_summary_chunk, tasks, executor=executor, done=done)
+    frame = pd.DataFrame([row for rows in chunks for row in rows])
     frame["run"] = np.arange(len(frame))
     return frame

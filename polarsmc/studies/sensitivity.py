@@ -17,7 +17,7 @@ from dataclasses import fields, replace
 
 import numpy as np
 
-from .experiments import CONVERGED, Tolerance
+from .experiments import CONVERGED, Tolerance, run_tasks
 from ..sim.params import Disturbance, Gains, Options
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
@@ -144,10 +144,7 @@ def sensitivity_map(x: tuple[str, list], y: tuple[str, list], *,
     points = [(xv, yv) for xv in xs for yv in ys]
     tasks = [(base, *with_parameters({xn: xv, yn: yv}, options=options), dist, seed, after,
               tolerance) for xv, yv in points]
-    if executor is None:
-        rows = [_cell(*task) for task in tasks]
-    else:
-        rows = [f.result() for f in [executor.submit(_cell, *task) for task in tasks]]
+    rows = run_tasks(_cell, tasks, executor=executor)
     frame = pd.DataFrame(rows, index=pd.MultiIndex.from_tuples(points, names=[xn, yn]))
     return frame.astype({"converged": int, "runs": int, "settling_time": float,
                          "chattering": float})
