@@ -10,8 +10,9 @@ from numpydoc.docscrape import NumpyDocString
 import polarsmc
 from polarsmc.sim import actuators, disturbance, metrics, packing, params, plant
 from polarsmc.laws import aicardi, dixon, kanayama, sliding, surfaces
-from polarsmc.model import dynamics, kinematics, reference
-from polarsmc.studies import experiments, regions
+from polarsmc.model import dynamics, kinematics, reference, scenarios
+from polarsmc.sim import result
+from polarsmc.studies import claims, experiments, regions
 from polarsmc.outputs import plotting
 
 
@@ -27,6 +28,7 @@ PUBLIC_FUNCTIONS = [
     surfaces.position_surface,
     sliding.g_vector, sliding.position_control, sliding.heading_control,
     sliding.next_mode, sliding.position_law, sliding.worst_disturbance,
+    sliding.g_of_errors, sliding.determinant, sliding.amplification_matrix,
     reference.reference_accelerations, reference.reference_step,
     kanayama.robot_frame_errors, kanayama.kanayama_control, kanayama.velocity_loop,
     kanayama.dixon_control, kanayama.aicardi_control, kanayama.baseline_control,
@@ -42,6 +44,7 @@ PUBLIC_FUNCTIONS = [
     plotting.xy_plot, plotting.errors_plot, plotting.velocities_plot,
     plotting.scenario_figure,
     dynamics.computed_torque, dynamics.torque_plant, dynamics.wheel_torques,
+    dynamics.torque_constants, dynamics.torque_pair, experiments.run_tasks,
     experiments.random_postures, experiments.initial_posture_study,
     experiments.parallel_summary, experiments.sweep, experiments.determinant_along,
     experiments.stays_bounded, experiments.lyapunov_along, experiments.lyapunov_rises,
@@ -52,7 +55,7 @@ PUBLIC_CLASSES = [polarsmc.Gains, polarsmc.Options, polarsmc.Switching,
                   polarsmc.Disturbance, polarsmc.Case, polarsmc.Posture, polarsmc.Reference,
                   polarsmc.Limits, regions.MapSpec, experiments.Tolerance, dynamics.Robot,
                   disturbance.Draws, polarsmc.Actuators, params.Kanayama, params.Dixon,
-                  params.Aicardi]
+                  params.Aicardi, scenarios.Scenario, result.SimResult, claims.Checks]
 
 
 def _documented(section) -> set:
@@ -109,7 +112,7 @@ MODEL = {
     surfaces: ["tracking_errors", "sliding_variable", "position_surface", "heading_surface"],
     reference: ["reference_rates", "reference_accelerations", "reference_step"],
     sliding: ["position_control", "heading_control", "next_mode", "g_vector"],
-    dynamics: ["H_matrix", "F_vector", "computed_torque", "torque_plant"],
+    dynamics: ["H_matrix", "F_vector", "computed_torque", "torque_pair", "torque_plant"],
 }
 
 

@@ -25,7 +25,8 @@ from ..model.reference import reference_accelerations, reference_rates
 from .surfaces import abs_smooth, heading_surface, position_surface, sgn, switch, \
     switch_rate, tracking_errors
 
-__all__ = ["MODES", "row_sign", "g_vector", "g_rate", "determinant", "position_control",
+__all__ = ["MODES", "row_sign", "g_vector", "g_of_errors", "g_rate", "determinant",
+           "amplification_matrix", "position_control",
            "position_law", "heading_control", "next_mode", "worst_disturbance"]
 
 #: Mode numbers used in results: Table I's three rows and the baseline.
@@ -68,6 +69,39 @@ def g_vector(alpha_c, sig_rho, sig_phi, sign2):
 
 
 @njit(cache=True)
+def g_of_errors(alpha_c, rho_e, phi_e, signum, width, mode):
+    """:func:`g_vector` of the surface of ``mode`` from the position errors: the switches
+    ``switch(rho_e)``, ``switch(phi_e)`` and the :func:`row_sign` of ``mode`` (any mode but
+    ``Mode.REVERSE`` gives the surface (17)'s sign).
+
+    Parameters
+    ----------
+    alpha_c : float
+        ``phi_c - theta_c``.
+    rho_e, phi_e : float
+        The position errors of (13).
+    signum : int
+        :class:`~polarsmc.base.enums.Signum`.
+    width : float
+        Width of the saturation.
+    mode : int
+        :class:`~polarsmc.base.enums.Mode`.
+
+    Returns
+    -------
+    tuple of float
+        ``(g1, g2)``.
+
+    Examples
+    --------
+    >>> g_of_errors(0.0, 1.0, -1.0, 1, 0.05, 1)
+    (1.0, 1.0)
+    """
+    return g_vector(alpha_c, switch(rho_e, signum, width), switch(phi_e, signum, width),
+                    row_sign(mode))
+
+
+@njit(cache=True)
 def g_rate(alpha_c, alpha_c_dot, sig_rho, sig_phi, dsig_rho, dsig_phi, sign2):
     """Rate of :func:`g_vector` along the kinematics; returns ``(g1_dot, g2_dot)``."""
     c = np.cos(alpha_c)
@@ -86,12 +120,61 @@ def determinant(k0, s_theta, g2, w_theta=0.0):
     ``sqrt(2)`` and ``k0 > 1``, ``D`` can vanish.  With ``w_theta > 0`` (the smoothed
     ``|s_theta|``, :func:`~polarsmc.laws.surfaces.abs_smooth`), ``sgn(s_theta)`` is ``h'(s_theta)``.
 
+    Parameters
+    ----------
+    k0 : float
+        The weight of ``|s_theta|`` in the surface.
+    s_theta : float
+        The third sliding variable.
+    g2 : float
+        Second component of :func:`g_vector`.
+    w_theta : float
+        Width of the smoothed ``|s_theta|``; 0 for the paper's.
+
+    Returns
+    -------
+    float
+
     Examples
     --------
     >>> round(determinant(1.1, -1.0, 2 ** 0.5), 6)
     -0.555635
     """
     return 1.0 + k0 * abs_smooth(s_theta, w_theta)[1] * g2
+
+
+def amplification_matrix(k0, s_theta, g1, g2, w_theta=0.0) -> np.ndarray:
+    """``A = I + k0 sgn(s_theta) g e_2^T``, the factor of ``u`` (and of ``f``) in ``ds/dt``
+    of the surfaces (17)/(32); ``A[1, 1]`` is :func:`determinant`'s ``D`` and ``det A = D``.
+
+    With ``w_theta > 0`` ``sgn(s_theta)`` is ``h'(s_theta)``
+    (:func:`~polarsmc.laws.surfaces.abs_smooth`).
+
+    Parameters
+    ----------
+    k0 : float
+        The weight of ``|s_theta|`` in the surface.
+    s_theta : float
+        The third sliding variable.
+    g1, g2 : float
+        :func:`g_vector`.
+    w_theta : float
+        Width of the smoothed ``|s_theta|``; 0 for the paper's.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(2, 2)``.
+
+    Examples
+    --------
+    >>> amplification_matrix(0.5, -1.0, 1.0, 0.5)
+    array([[ 1.  , -0.5 ],
+           [ 0.  ,  0.75]])
+    """
+    A = np.eye(2)
+    A[:, 1] += k0 * abs_smooth(s_theta, w_theta)[1] * np.array([g1, g2])
+    return A
 
 
 @njit(cache=True)
@@ -230,7 +313,8 @@ def worst_disturbance(mode, s1, s2, s_theta, alpha_c, rho_e, phi_e, v_c, v_r, k0
     largest, (22) with (17)/(32)/(34): ``f = -bound sgn(A^T s)``.
 
     ``f`` enters the derivative of the sliding variable as ``-A f``; for the position
-    surfaces ``A = I + k0 sgn(s_theta) g e_2^T`` (:func:`g_vector`), in the heading mode
+    surfaces ``A = I + k0 sgn(s_theta) g e_2^T`` (:func:`amplification_matrix`), whose
+    transpose gives ``A^T s = (s1, s2 + k0 sgn(s_theta) g^T s)``; in the heading mode
     ``s = (v_c - v_r, s_theta)`` and ``A = I``.
 
     Parameters
@@ -267,8 +351,7 @@ def worst_disturbance(mode, s1, s2, s_theta, alpha_c, rho_e, phi_e, v_c, v_r, k0
         return -bound * sgn(v_c - v_r), -bound * sgn(s_theta)
     if mode == Mode.BASELINE:
         return 0.0, 0.0
-    g1, g2 = g_vector(alpha_c, switch(rho_e, opt.signum, opt.width),
-                      switch(phi_e, opt.signum, opt.width), row_sign(mode))
+    g1, g2 = g_of_errors(alpha_c, rho_e, phi_e, opt.signum, opt.width, mode)
     a2 = s2 + k0 * abs_smooth(s_theta, w_theta)[1] * (g1 * s1 + g2 * s2)
     return -bound * sgn(s1), -bound * sgn(a2)
 

@@ -11,6 +11,12 @@ Euler-Lagrange equations (1) with the rolling constraint (9) by ``S(q)`` (4) giv
 the structure of :cite:t:`fierro1997`'s model (the book derives it with sympy).  The
 numbers in :class:`Robot` are our choice, of the size of a laboratory robot; the paper
 gives none, and with (19) the closed loop does not depend on them.
+
+With ``z_r_dot = 0`` (between the reference's breaks) the computed torque (19) is written
+out once, in :func:`torque_pair` (compiled), with the constants of :func:`torque_constants`:
+the simulator's loop (:func:`polarsmc.sim.actuators.torques`) and :func:`wheel_torques`
+both call it.  :func:`computed_torque` keeps the matrix form ``H z_r_dot + F + H u``, the
+model (8) itself, which the tests use as the oracle of the written-out formula.
 """
 
 from __future__ import annotations
@@ -18,10 +24,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..base.validation import _coerce, check_nonnegative, check_positive
 
-__all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_plant", "wheel_torques"]
+__all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_constants",
+           "torque_pair", "torque_plant", "wheel_torques"]
 
 
 @dataclass(frozen=True)
@@ -107,6 +115,63 @@ def computed_torque(z, zr_dot, u, robot: Robot) -> np.ndarray:
     return H @ np.asarray(zr_dot, float) + F_vector(z, robot) + H @ np.asarray(u, float)
 
 
+def torque_constants(robot: Robot) -> tuple[float, float, float, float]:
+    """The constants of :func:`torque_pair`: ``H = [[tau_m, -tau_i], [tau_m, tau_i]]`` and
+    ``F = -tau_f omega^2 -+ tau_f v omega / b``.
+
+    Parameters
+    ----------
+    robot : Robot
+        Physical parameters.
+
+    Returns
+    -------
+    tuple of float
+        ``(tau_m, tau_i, tau_f, b)`` = ``(r m / 2, r I0 / (2 b), r m d / 2, b)``.
+
+    Examples
+    --------
+    >>> torque_constants(Robot())
+    (0.25, 0.0525, 0.0125, 0.25)
+    """
+    r = robot
+    return 0.5 * r.r * r.m, 0.5 * r.r * r.I0 / r.b, 0.5 * r.r * r.m * r.d, r.b
+
+
+@njit(cache=True)
+def torque_pair(v, omega, u1, u2, tau_m, tau_i, tau_f, b):
+    """Computed torque (19) with ``z_r_dot = 0``, written out: ``(tau_l, tau_r) = H u + F(z)``,
+
+    ``tau_l = tau_m u1 - tau_i u2 + F_l``, ``F_l = -tau_f omega^2 - tau_f v omega / b``;
+    ``tau_r = tau_m u1 + tau_i u2 + F_r``, ``F_r = -tau_f omega^2 + tau_f v omega / b``.
+
+    Scalars in the compiled loop, or arrays of equal shape (elementwise, the same
+    operations in the same order).
+
+    Parameters
+    ----------
+    v, omega : float or ndarray
+        Robot velocities ``z = (v_c, omega_c)``.
+    u1, u2 : float or ndarray
+        Velocity-level input of (22).
+    tau_m, tau_i, tau_f, b : float
+        :func:`torque_constants`.
+
+    Returns
+    -------
+    tuple
+        ``(tau_l, tau_r)`` (N m).
+
+    Examples
+    --------
+    >>> torque_pair(0.0, 0.0, 1.0, 0.0, *torque_constants(Robot()))
+    (0.25, 0.25)
+    """
+    common = tau_m * u1 - tau_f * omega * omega
+    turn = tau_i * u2 + tau_f * v * omega / b
+    return common - turn, common + turn
+
+
 def torque_plant(z, tau, f, robot: Robot) -> np.ndarray:
     """``z_dot`` of the disturbed dynamics (18), ``H z_dot + F + tau_d = tau``, ``tau_d = H f``.
 
@@ -134,7 +199,7 @@ def wheel_torques(result, run: int = 0, robot: Robot | None = None) -> np.ndarra
     """Wheel torques ``(tau_l, tau_r)`` that (19) computes for the *commanded* input.
 
     The reference velocities are piecewise constant, so ``z_r_dot = 0`` between their
-    breaks.  Without actuator bounds these are the torques applied; with
+    breaks; the torques are :func:`torque_pair`'s, the formula of the loop.  Without actuator bounds these are the torques applied; with
     :class:`~polarsmc.sim.params.Actuators` the applied ones are the records ``tau_left``
     and ``tau_right``.
 
@@ -153,8 +218,5 @@ def wheel_torques(result, run: int = 0, robot: Robot | None = None) -> np.ndarra
         Torques (N m).
     """
     robot = Robot() if robot is None else robot
-    H = H_matrix(robot)
-    v, w = result["v"][run], result["omega"][run]
-    u = np.stack([result["u1"][run], result["u2"][run]], axis=-1)
-    F = np.stack([F_vector((a, b), robot) for a, b in zip(v, w)]) if v.size else np.zeros((0, 2))
-    return u @ H.T + F
+    v, w, u1, u2 = (np.asarray(result[n][run], float) for n in ("v", "omega", "u1", "u2"))
+    return np.stack(torque_pair.py_func(v, w, u1, u2, *torque_constants(robot)), axis=-1)

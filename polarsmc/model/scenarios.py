@@ -29,7 +29,25 @@ TABLE_II = {
 
 @dataclass(frozen=True)
 class Scenario(Case):
-    """A row of Table II: a :class:`~polarsmc.sim.simulate.Case` with its number and figure."""
+    """A row of Table II: a :class:`~polarsmc.model.case.Case` with its number and figure.
+
+    Parameters
+    ----------
+    reference, robot, velocity, duration, label
+        As in :class:`~polarsmc.model.case.Case`.
+    number : int
+        The row of Table II (1 to 6).
+    description : str
+        The paper's words for the reference ("a straight line", ...).
+    figure : str
+        The figure of the paper that shows it ("Fig. 1", ...).
+
+    Examples
+    --------
+    >>> s = scenario(2)
+    >>> s.number, s.description, s.label
+    (2, 'a point outside the origin', 'Scenario 2')
+    """
 
     number: int = 0
     description: str = ""

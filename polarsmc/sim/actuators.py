@@ -9,7 +9,8 @@ with ``z_r_dot = 0`` (between the reference's breaks) the computed torque (19) r
     tau_l = tau_m u1 - tau_i u2 + F_l,    F_l = -tau_f omega^2 - tau_f v omega / b,
     tau_r = tau_m u1 + tau_i u2 + F_r,    F_r = -tau_f omega^2 + tau_f v omega / b,
 
-which is ``H u + F(z)`` of :mod:`polarsmc.model.dynamics` written out.
+which is ``H u + F(z)`` of :mod:`polarsmc.model.dynamics` written out, once, in
+:func:`~polarsmc.model.dynamics.torque_pair`.
 """
 
 from __future__ import annotations
@@ -18,13 +19,16 @@ import math
 
 from numba import njit
 
+from ..model.dynamics import torque_pair
+
 __all__ = ["torques", "input_from_torques", "bounded_rate", "clamp", "actuate",
            "saturated"]
 
 
 @njit(cache=True)
 def torques(v, omega, u1, u2, opt):
-    """Wheel torques (19), ``(tau_l, tau_r) = H u + F(z)`` with ``z_r_dot = 0``.
+    """Wheel torques (19), ``(tau_l, tau_r) = H u + F(z)`` with ``z_r_dot = 0``: the
+    formula :func:`polarsmc.model.dynamics.torque_pair` with the robot's constants.
 
     Parameters
     ----------
@@ -46,9 +50,7 @@ def torques(v, omega, u1, u2, opt):
     >>> [round(t, 6) for t in torques(0.0, 0.0, 1.0, 0.0, kernel_options())]
     [0.25, 0.25]
     """
-    common = opt.tau_m * u1 - opt.tau_f * omega * omega
-    turn = opt.tau_i * u2 + opt.tau_f * v * omega / opt.tau_b
-    return common - turn, common + turn
+    return torque_pair(v, omega, u1, u2, opt.tau_m, opt.tau_i, opt.tau_f, opt.tau_b)
 
 
 @njit(cache=True)

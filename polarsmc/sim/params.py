@@ -8,8 +8,14 @@ ours where it does not.
 The checks are strict about types: a number is a Python or NumPy integer or float (not a
 string, not a bool), an integer is a Python or NumPy integer (not a bool, not a float with a
 whole value), a flag is ``True`` or ``False`` (Python or NumPy), and a choice is one of the
-listed strings.  Messages quote the offending value through :func:`show`, which keeps them
-short whatever was passed.
+listed strings (the names of the enums of :mod:`polarsmc.base.enums`, e.g.
+:data:`DERIVATIVES`).  Messages quote the offending value through :func:`show`, which keeps
+them short whatever was passed.
+
+"Check" in this module means an argument check: ``check_finite`` and its siblings
+(re-exported from :mod:`polarsmc.base.validation`) and :meth:`Repaired.check` refuse a
+value with :class:`ParameterError`.  They are not the claim checks of
+:mod:`polarsmc.studies.claims`, statements that a build's numbers make true or false.
 """
 
 from __future__ import annotations
@@ -433,6 +439,20 @@ class Repaired:
     def check(self, gains: Gains) -> Gains:
         """Raise :class:`ParameterError` unless ``p_i`` exceeds the bound of ``|(A f)_i|``
         (:meth:`amplified`): the reaching condition of the repaired law.
+
+        An argument check (it refuses gains, as ``__post_init__`` refuses fields), which
+        :func:`~polarsmc.sim.simulate.simulate` runs for ``controller="repaired"``; not a
+        claim check of :mod:`polarsmc.studies.claims`.
+
+        Parameters
+        ----------
+        gains : Gains
+            The gains the repaired law would run with.
+
+        Returns
+        -------
+        Gains
+            ``gains`` itself, when they pass.
 
         Examples
         --------

@@ -20,7 +20,10 @@ _COLUMN = {name: j for j, name in enumerate(SIGNALS)}
 class SimResult:
     """What :func:`~polarsmc.sim.simulate.simulate` returns, whatever the options.
 
-    Attributes
+    A user does not build one: :func:`~polarsmc.sim.simulate.simulate` does, and each
+    parameter below is also the attribute of that name.
+
+    Parameters
     ----------
     time : ndarray, shape (n_time,)
         Recording instants (s); empty when only the summary was kept.

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.case import Case
-from ..laws.sliding import determinant, g_vector, row_sign
+from ..laws.sliding import determinant, g_of_errors
 from ..base.enums import Mode, Signum
 from ..model.kinematics import wrap_angle
 from ..sim.packing import law_gains
@@ -26,7 +26,6 @@ from ..sim.params import Disturbance, Options
 from ..model.reference import Posture
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
-from ..laws.surfaces import switch
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
            "initial_posture_study", "sweep", "verdict", "determinant_along", "g_along",
@@ -192,10 +191,6 @@ def sweep(variants: dict, *, cases=None, seed=0, tolerance: Tolerance = CONVERGE
     return pd.DataFrame(rows).T
 
 
-def _mode_sign(mode):
-    return row_sign(Mode.REVERSE if mode == Mode.REVERSE else Mode.POSITION)
-
-
 def determinant_along(result, run: int = 0, k0: float | None = None) -> np.ndarray:
     """``D = 1 + k0 sgn(s_theta) g2`` at each recorded instant of a run (``sgn`` replaced
     by ``h'`` of the smoothed surface, ``Repaired.smooth_width``).
@@ -251,8 +246,7 @@ def g_along(result, run: int = 0):
     g = np.full((result.time.size, 2), np.nan)
     for j, (phi, theta, rho_e, phi_e, mode) in enumerate(zip(*cols)):
         if np.isfinite(mode):
-            g[j] = g_vector(phi - theta, switch(rho_e, signum, width),
-                            switch(phi_e, signum, width), _mode_sign(int(mode)))
+            g[j] = g_of_errors(phi - theta, rho_e, phi_e, signum, width, int(mode))
     return g, np.asarray(result["s_theta"][run], float), np.asarray(result["mode"][run], float)
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.case import Case
-from ..laws.sliding import determinant, g_vector, row_sign
+from ..laws.sliding import determinant, g_of_errors
 from ..base.enums import Mode, Signum
 from .experiments import CONVERGED, Tolerance, parallel_summary
 from ..model.kinematics import cartesian_to_polar, wrap_angle
@@ -27,7 +27,7 @@ from ..sim.packing import law_gains
 from ..sim.params import Actuators, Disturbance, Gains, Options
 from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario
-from ..laws.surfaces import switch, tracking_errors
+from ..laws.surfaces import sliding_variable, tracking_errors
 
 __all__ = ["MapSpec", "MAPS", "map_cases", "region_map", "map_verdict"]
 
@@ -118,11 +118,9 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
     mode = Mode.REVERSE if v_r < 0 else Mode.POSITION
     rho_e, phi_e, theta_e = tracking_errors(case.robot.rho, case.robot.phi, case.robot.theta,
                                             ref.start.rho, ref.start.phi, ref.start.theta)
-    s_theta = (case.velocity[1] - w_r) + gains.k3 * theta_e
-    code = Signum.from_name(options.signum)
-    w = options.boundary_layer
-    g2 = g_vector(case.robot.phi - case.robot.theta, switch(rho_e, code, w),
-                  switch(phi_e, code, w), row_sign(mode))[1]
+    s_theta = sliding_variable(theta_e, case.velocity[1] - w_r, gains.k3)   # (14)
+    g2 = g_of_errors(case.robot.phi - case.robot.theta, rho_e, phi_e,
+                     Signum.from_name(options.signum), options.boundary_layer, mode)[1]
     lg = law_gains(gains, options)
     return determinant(lg.k0, s_theta, g2, lg.w_theta)
 

@@ -13,7 +13,8 @@ sqrt(2) k0 > 0`` and the closed loop is ``ds/dt = -Q s - P sat(s) - A f``.
   ``s = M(e_dot + K e) + |s_theta| R(a) (k_rho sgn rho_e, k_phi sgn phi_e)`` whose
   weights dominate both rows of (29) (``k_rho > |sin a|``, ``k_phi > |cos a|``) has a
   sign pattern with ``D < 0``;
-* :func:`amplification`: ``A`` at each recorded instant;
+* :func:`amplification`: ``A`` (:func:`~polarsmc.laws.sliding.amplification_matrix`) at each
+  recorded instant;
 * :func:`reaching_residual`: ``ds/dt`` by central differences of the recorded ``s``
   against ``-Q s - P sat(s) - A f``, where the formula is smooth.
 """
@@ -28,7 +29,8 @@ from ..base.enums import Mode, Signum
 from .experiments import g_along
 from ..sim.packing import law_gains
 from ..sim.params import amplified_bounds
-from ..laws.surfaces import abs_smooth, switch
+from ..laws.sliding import amplification_matrix
+from ..laws.surfaces import switch
 
 __all__ = ["domination_determinant", "amplification", "reaching_residual"]
 
@@ -92,7 +94,7 @@ def amplification(result, run: int = 0, k0: float | None = None) -> np.ndarray:
     out = np.full((result.time.size, 2, 2), np.nan)
     out[np.isfinite(mode)] = np.eye(2)
     for j in np.flatnonzero(np.isin(mode, (Mode.POSITION, Mode.REVERSE))):
-        out[j, :, 1] += k0 * abs_smooth(s_theta[j], lg.w_theta)[1] * g[j]
+        out[j] = amplification_matrix(k0, s_theta[j], g[j, 0], g[j, 1], lg.w_theta)
     return out
 
 
