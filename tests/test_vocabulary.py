@@ -174,3 +174,47 @@ def test_a_sentence_states_the_threshold_its_check_uses(monkeypatch):
                      "failed farther out": 0.0}, "far-line": {"converged": 1.0}}
     c = claims._region(maps)
     assert c.checks.line_map and "at least 90 % of starts converge" in next(iter(c.checks))
+
+
+# --- the parameter table lives with the parameters ------------------------------------
+
+def test_every_field_of_every_parameter_class_has_its_row():
+    from dataclasses import fields
+
+    from polarsmc.model.case import Case
+    from polarsmc.model.dynamics import Robot
+
+    table = P.parameter_table(values=True)
+    classes = {"Gains": P.Gains, "Switching": P.Switching, "Disturbance": P.Disturbance,
+               "Options": P.Options, "Kanayama": P.Kanayama, "Dixon": P.Dixon,
+               "Aicardi": P.Aicardi, "Repaired": P.Repaired, "Actuators": P.Actuators,
+               "Robot": Robot, "Case": Case}
+    keys = [f"{g}.{f.name}" for g, cls in classes.items() for f in fields(cls)]
+    assert list(table.index) == keys + ["simulate().seed"]
+    for cls in classes.values():
+        if cls is not Case:                   # Case's rows are kept in sim.params
+            assert all(f.metadata["symbol"] for f in fields(cls)), cls
+    assert (table[["symbol", "unit", "source, or where the paper is silent"]] != "").all().all()
+    stated = table[table.status.isin(["stated", "departs"])]
+    assert stated["paper value"].notna().all() and (stated["paper"] != "—").all()
+    assert (table.loc[table.status == "ours only", "paper"] == "—").all()
+    assert set(table.status) == {p.label for p in enums.Provenance}
+    # our values are read from the defaults, not copied into the metadata
+    assert table.loc["Gains.k0", "our value"] == P.Gains().k0
+    mine = P.parameter_table({"Gains": P.Gains(k0=1.5)}, values=True)
+    assert mine.loc["Gains.k0", "our value"] == 1.5 and mine.loc["Gains.k0", "polarsmc"] == "1.5"
+    assert mine.loc["Gains.k0", "paper value"] == 1.1
+
+
+def test_a_field_without_metadata_is_reported():
+    import dataclasses
+
+    @dataclasses.dataclass(frozen=True)
+    class Extra:
+        described: float = dataclasses.field(default=1.0, metadata=enums.about(
+            "x", "m", enums.Provenance.OURS_ONLY, "a test"))
+        bare: float = 2.0
+        bare_too: int = 3
+
+    with pytest.raises(ValueError, match=r"\['Extra.bare', 'Extra.bare_too'\]"):
+        P.parameter_table({"Extra": Extra()})

@@ -26,7 +26,7 @@ from __future__ import annotations
 from enum import IntEnum
 
 __all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System",
-           "DisturbanceKind"]
+           "DisturbanceKind", "Provenance", "about"]
 
 
 class _Named(IntEnum):
@@ -138,3 +138,53 @@ class DisturbanceKind(_Named):
     CONSTANT = 3    #: f = (bound, bound)
     SINE = 4        #: f = bound (sin w t, cos w t)
     WORST = 5       #: f = -bound sgn(A^T s), set by the loop from the state
+
+
+class Provenance(_Named):
+    """Where a parameter's value comes from, against the paper (the parameter table,
+    :func:`polarsmc.sim.params.parameter_table`)."""
+
+    STATED = 0       #: the paper gives the value and our default equals it
+    DEPARTS = 1      #: the paper gives a value and we deliberately use another
+    UNSPECIFIED = 2  #: a simulation needs it, the paper does not give it: our choice
+    OURS_ONLY = 3    #: a parameter of a tool beyond the paper
+    TABLE_II = 4     #: a scenario's data, compared with Table II entry by entry
+
+    @property
+    def label(self) -> str:
+        return _PROVENANCE_LABELS[self]
+
+
+_PROVENANCE_LABELS = {0: "stated", 1: "departs", 2: "unspecified", 3: "ours only",
+                      4: "Table II"}
+
+
+def about(symbol: str, unit: str, provenance: Provenance, source: str, paper=None) -> dict:
+    """The metadata of a parameter's dataclass field: its row of the parameter table
+    (:func:`polarsmc.sim.params.parameter_table`).
+
+    Parameters
+    ----------
+    symbol : str
+        The paper's symbol, or what the parameter is where the paper has none.
+    unit : str
+        Its unit (the radian counts as 1).
+    provenance : Provenance
+        Where its value comes from.
+    source : str
+        Where the paper gives it, or what it says instead.
+    paper : object, optional
+        The paper's value, for ``STATED`` and ``DEPARTS``.
+
+    Returns
+    -------
+    dict
+        ``symbol``, ``unit``, ``provenance``, ``source`` and ``paper``.
+
+    Examples
+    --------
+    >>> about("k_1", "1/s", Provenance.STATED, "Sec. IV", 2.0)["provenance"].label
+    'stated'
+    """
+    return {"symbol": symbol, "unit": unit, "provenance": Provenance(provenance),
+            "source": source, "paper": paper}

@@ -21,11 +21,13 @@ model (8) itself, which the tests use as the oracle of the written-out formula.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 
+from ..base.enums import Provenance as _P
+from ..base.enums import about as _about
 from ..base.validation import _coerce, check_nonnegative, check_positive
 
 __all__ = ["Robot", "H_matrix", "F_vector", "computed_torque", "torque_constants",
@@ -62,11 +64,17 @@ class Robot:
     polarsmc.ParameterError: m must be > 0, got 0.0
     """
 
-    m: float = 10.0      # mass, kg
-    I_c: float = 0.5     # yaw inertia about the centre of mass, kg m^2
-    r: float = 0.05      # wheel radius, m
-    b: float = 0.25      # half the axle length, m
-    d: float = 0.05      # centre of mass ahead of the axle midpoint, m
+    m: float = field(default=10.0, metadata=_about(
+        'mass', 'kg', _P.UNSPECIFIED, '(19) cancels H and F; torques only'))
+    I_c: float = field(default=0.5, metadata=_about(
+        'yaw inertia I_c', 'kg m²', _P.UNSPECIFIED, '(19) cancels H and F; torques only'))
+    r: float = field(default=0.05, metadata=_about(
+        'wheel radius', 'm', _P.UNSPECIFIED, '(19) cancels H and F; torques only'))
+    b: float = field(default=0.25, metadata=_about(
+        'half axle length', 'm', _P.UNSPECIFIED, '(19) cancels H and F; torques only'))
+    d: float = field(default=0.05, metadata=_about(
+        'centre of mass ahead of axle', 'm', _P.UNSPECIFIED,
+        '(19) cancels H and F; torques only'))
 
     def __post_init__(self):
         _coerce(self, {"m": check_positive, "I_c": check_positive, "r": check_positive,

@@ -3,7 +3,9 @@
 Each dataclass checks its fields once, in ``__post_init__``, and raises
 :class:`ParameterError` (a :class:`ValueError`) naming the parameter and the rule it breaks.
 Defaults are the paper's (Section IV) where the paper gives a value and a documented choice of
-ours where it does not.
+ours where it does not.  Each field carries, as ``dataclasses.field(metadata=...)``
+(:func:`polarsmc.base.enums.about`), the paper's symbol, the unit, where the value comes
+from and the paper's value; :func:`parameter_table` tabulates them.
 
 The checks are strict about types: a number is a Python or NumPy integer or float (not a
 string, not a bool), an integer is a Python or NumPy integer (not a bool, not a float with a
@@ -23,15 +25,18 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields, is_dataclass
 
 import numpy as np
 
 from ..base.enums import Controller, Derivative, DisturbanceKind, Origin, Signum, System
+from ..base.enums import Provenance as _P
+from ..base.enums import about as _about
 
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
            "Dixon", "Aicardi", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
-           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS", "DISTURBANCE_KINDS",
+           "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS",
+           "DISTURBANCE_KINDS", "parameter_table",
            "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool", "check_choice"]
 
 
@@ -74,17 +79,22 @@ class Gains:
     polarsmc.ParameterError: fm1 must be < p1 (eta_1 = p1 - fm1 > 0, Theorem 1), got fm1=2.0 >= p1=1.0
     """
 
-    k0: float = 1.1
-    k1: float = 2.0
-    k2: float = 2.0
-    k3: float = 0.002
-    k3_heading: float = 2.0
-    q1: float = 10.0
-    q2: float = 10.0
-    p1: float = 1.0
-    p2: float = 1.0
-    fm1: float = 0.5
-    fm2: float = 0.5
+    k0: float = field(default=1.1, metadata=_about(
+        'k_0', 'm', _P.STATED, 'Sec. IV; (17) needs k_0 > 1', 1.1))
+    k1: float = field(default=2.0, metadata=_about('k_1', '1/s', _P.STATED, 'Sec. IV', 2.0))
+    k2: float = field(default=2.0, metadata=_about('k_2', '1/s', _P.STATED, 'Sec. IV', 2.0))
+    k3: float = field(default=0.002, metadata=_about(
+        'k_3 of (17), (32)', '1/s', _P.STATED, 'Sec. IV', 0.002))
+    k3_heading: float = field(default=2.0, metadata=_about(
+        'k_3 of (34), (35)', '1/s', _P.STATED, 'Sec. IV', 2.0))
+    q1: float = field(default=10.0, metadata=_about('Q_1', '1/s', _P.STATED, 'Sec. IV', 10.0))
+    q2: float = field(default=10.0, metadata=_about('Q_2', '1/s', _P.STATED, 'Sec. IV', 10.0))
+    p1: float = field(default=1.0, metadata=_about('P_1', 'm/s²', _P.STATED, 'Sec. IV', 1.0))
+    p2: float = field(default=1.0, metadata=_about('P_2', 'rad/s²', _P.STATED, 'Sec. IV', 1.0))
+    fm1: float = field(default=0.5, metadata=_about(
+        'f_m1', 'm/s²', _P.STATED, 'Sec. IV, which prints the unit N', 0.5))
+    fm2: float = field(default=0.5, metadata=_about(
+        'f_m2', 'rad/s²', _P.STATED, 'Sec. IV, which prints the unit N', 0.5))
 
     def __post_init__(self):
         k0 = check_finite("k0", self.k0)
@@ -148,12 +158,19 @@ class Switching:
     polarsmc.ParameterError: exit_distance must be > enter_distance (hysteresis), got 0.1 <= 0.2
     """
 
-    enter_distance: float = 0.05
-    exit_distance: float = 0.25
-    enter_speed: float = 0.02
-    still_speed: float = 1e-9
-    brake: bool = True
-    n_surface: bool = True
+    enter_distance: float = field(default=0.05, metadata=_about(
+        'distance to enter (34)/(35)', 'm', _P.UNSPECIFIED, "Table I: 'sufficiently small'"))
+    exit_distance: float = field(default=0.25, metadata=_about(
+        'distance to leave (34)/(35)', 'm', _P.UNSPECIFIED, 'no hysteresis in the paper'))
+    enter_speed: float = field(default=0.02, metadata=_about(
+        '|v_c| to enter (34)/(35)', 'm/s', _P.UNSPECIFIED, 'not in the paper'))
+    still_speed: float = field(default=1e-9, metadata=_about(
+        '|v_r| counted as still', 'm/s', _P.UNSPECIFIED, "Table I: 'does not change'"))
+    brake: bool = field(default=True, metadata=_about(
+        'braking in the heading mode', '—', _P.DEPARTS, '(35) has u_1 = 0; we brake (chapter 5)',
+        False))
+    n_surface: bool = field(default=True, metadata=_about(
+        '(32)/(33) for v_r < 0', '—', _P.STATED, 'Table I', True))
 
     def __post_init__(self):
         _coerce(self, {"enter_distance": check_positive, "exit_distance": check_positive,
@@ -209,11 +226,16 @@ class Disturbance:
     'worst'
     """
 
-    kind: str = "gaussian"
-    variance: float = 0.5
-    bound: float = 0.5
-    sample_period: float | None = None
-    period: float = 10.0
+    kind: str = field(default="gaussian", metadata=_about(
+        'law of f', '—', _P.STATED, 'Sec. IV, mean 0', 'gaussian'))
+    variance: float = field(default=0.5, metadata=_about(
+        'variance of f_i', '(m/s²)², (rad/s²)²', _P.STATED, 'Sec. IV', 0.5))
+    bound: float = field(default=0.5, metadata=_about(
+        'f_m of the bounded kinds', 'm/s², rad/s²', _P.STATED, 'f_mi of Sec. IV', 0.5))
+    sample_period: float | None = field(default=None, metadata=_about(
+        'hold of each draw', 's', _P.UNSPECIFIED, 'None: the control period'))
+    period: float = field(default=10.0, metadata=_about(
+        "period of kind 'sine'", 's', _P.OURS_ONLY, 'a test signal'))
 
     def __post_init__(self):
         check_choice("disturbance kind", self.kind, DISTURBANCE_KINDS)
@@ -245,10 +267,14 @@ class Kanayama:
         Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
     """
 
-    kx: float = 1.0
-    ky: float = 1.0
-    kth: float = 2.0
-    kv: float = 10.0
+    kx: float = field(default=1.0, metadata=_about(
+        'k_x', '1/s', _P.OURS_ONLY, 'baseline (chapter 8)'))
+    ky: float = field(default=1.0, metadata=_about(
+        'k_y', '1/m²', _P.OURS_ONLY, 'baseline (chapter 8)'))
+    kth: float = field(default=2.0, metadata=_about(
+        'k_θ', '1/m', _P.OURS_ONLY, 'baseline (chapter 8)'))
+    kv: float = field(default=10.0, metadata=_about(
+        'k_v of u = k_v (z_k − z)', '1/s', _P.OURS_ONLY, 'baseline'))
 
     def __post_init__(self):
         _coerce(self, {n: check_positive for n in ("kx", "ky", "kth", "kv")})
@@ -283,12 +309,18 @@ class Dixon:
         Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
     """
 
-    k1: float = 2.55
-    k2: float = 2.55
-    alpha0: float | None = None
-    alpha1: float = 2.55
-    eps1: float = 0.02
-    kv: float = 255.0
+    k1: float = field(default=2.55, metadata=_about(
+        'k_1, gain of w', '1/s', _P.OURS_ONLY, 'comparison chapter'))
+    k2: float = field(default=2.55, metadata=_about(
+        'k_2, gain of z̃', '1/s', _P.OURS_ONLY, 'comparison chapter'))
+    alpha0: float | None = field(default=None, metadata=_about(
+        "α_0, oscillator's initial excess", '—', _P.OURS_ONLY, "None: the initial error's size"))
+    alpha1: float = field(default=2.55, metadata=_about(
+        'α_1, its decay rate', '1/s', _P.OURS_ONLY, 'comparison chapter'))
+    eps1: float = field(default=0.02, metadata=_about(
+        'ε_1, excitation and ultimate bound', '—', _P.OURS_ONLY, 'comparison chapter'))
+    kv: float = field(default=255.0, metadata=_about(
+        'k_v of u = k_v (z_k − z)', '1/s', _P.OURS_ONLY, 'comparison chapter'))
 
     def __post_init__(self):
         _coerce(self, {n: check_positive for n in ("k1", "k2", "alpha1", "eps1", "kv")})
@@ -318,10 +350,14 @@ class Aicardi:
         Gain of the velocity loop ``u = kv (z_k - z)`` (> 0).
     """
 
-    gamma: float = 2.16
-    k: float = 4.32
-    h: float = 1.0
-    kv: float = 21.6
+    gamma: float = field(default=2.16, metadata=_about(
+        'γ', '1/s', _P.OURS_ONLY, 'comparison chapter'))
+    k: float = field(default=4.32, metadata=_about(
+        'k, gain of α', '1/s', _P.OURS_ONLY, 'comparison chapter'))
+    h: float = field(default=1.0, metadata=_about(
+        'h, weight of θ', '—', _P.OURS_ONLY, 'comparison chapter'))
+    kv: float = field(default=21.6, metadata=_about(
+        'k_v of u = k_v (z_k − z)', '1/s', _P.OURS_ONLY, 'comparison chapter'))
 
     def __post_init__(self):
         _coerce(self, {n: check_positive for n in ("gamma", "k", "h", "kv")})
@@ -407,8 +443,11 @@ class Repaired:
     (0.05, 0.0)
     """
 
-    k0: float = 0.5
-    smooth_width: float | None = 0.05
+    k0: float = field(default=0.5, metadata=_about(
+        'k_0 of the repaired law, < 1/√2', 'm', _P.OURS_ONLY, 'repaired law (chapter 13)'))
+    smooth_width: float | None = field(default=0.05, metadata=_about(
+        'w_θ of the smoothed |s_θ| (None: |s_θ|)', 'rad/s', _P.OURS_ONLY,
+        'repaired law (chapter 13)'))
 
     def __post_init__(self):
         k0 = check_finite("repaired k0", self.k0)
@@ -531,10 +570,14 @@ class Actuators:
     polarsmc.ParameterError: torque must be > 0, got 0.0
     """
 
-    speed: float | None = None
-    turn_rate: float | None = None
-    wheel_acceleration: float | None = None
-    torque: float | None = None
+    speed: float | None = field(default=None, metadata=_about(
+        '|v| bound', 'm/s', _P.OURS_ONLY, 'None: unbounded, as in the paper'))
+    turn_rate: float | None = field(default=None, metadata=_about(
+        '|ω| bound', 'rad/s', _P.OURS_ONLY, 'None: unbounded, as in the paper'))
+    wheel_acceleration: float | None = field(default=None, metadata=_about(
+        'wheel acceleration bound', 'rad/s²', _P.OURS_ONLY, 'None: unbounded, as in the paper'))
+    torque: float | None = field(default=None, metadata=_about(
+        'wheel torque bound', 'N m', _P.OURS_ONLY, 'None: unbounded, as in the paper'))
 
     def __post_init__(self):
         _coerce(self, {n: _bound for n in ("speed", "turn_rate", "wheel_acceleration",
@@ -653,28 +696,51 @@ class Options:
     polarsmc.ParameterError: substeps must be an integer >= 1 and <= 1000, got 0
     """
 
-    dt: float = 1e-3
-    substeps: int = 1
-    derivative: str = "kinematic"
-    signum: str = "sat"
-    boundary_layer: float = 0.05
-    rho_eps: float = 0.01
-    origin: str = "joint"
-    det_tol: float = 1e-3
-    diverge_bound: float = 1e6
-    settle_distance: float = 0.05
-    settle_heading: float = 0.02
-    controller: str = "chwa"
-    kanayama: Kanayama = Kanayama()
-    dixon: Dixon = Dixon()
-    aicardi: Aicardi = Aicardi()
-    repaired: Repaired = Repaired()
-    input_gain: tuple = (1.0, 1.0)
-    system: str = "sampled"
-    rtol: float = 1e-6
-    atol: float = 1e-9
-    max_step: float = 0.01
-    early_exit: float | None = None
+    dt: float = field(default=1e-3, metadata=_about(
+        'control period Δt', 's', _P.UNSPECIFIED, 'zero-order hold'))
+    substeps: int = field(default=1, metadata=_about(
+        'RK4 steps per Δt', '—', _P.UNSPECIFIED, 'integrator not given'))
+    derivative: str = field(default="kinematic", metadata=_about(
+        'reading of d/dt|s_θ| in (20)', '—', _P.UNSPECIFIED, 'implicit; chapter 4'))
+    signum: str = field(default="sat", metadata=_about(
+        'sgn replaced by', '—', _P.STATED, 'Sec. IV', 'sat'))
+    boundary_layer: float = field(default=0.05, metadata=_about(
+        'saturation width', 'that of its argument', _P.UNSPECIFIED, 'width not given'))
+    rho_eps: float = field(default=0.01, metadata=_about(
+        'ρ_ε', 'm', _P.STATED, 'Sec. III, IV', 0.01))
+    origin: str = field(default="joint", metadata=_about(
+        'rule for ρ < ρ_ε', '—', _P.UNSPECIFIED,
+        "'for ρ_c, ρ_r < ρ_ε': both or either? chapter 7"))
+    det_tol: float = field(default=1e-3, metadata=_about(
+        '|D| below which a run stops', '—', _P.OURS_ONLY, 'exact reading only'))
+    diverge_bound: float = field(default=1e6, metadata=_about(
+        'bound of a diverged run', 'SI', _P.OURS_ONLY, 'a guard'))
+    settle_distance: float = field(default=0.05, metadata=_about(
+        'settling tolerance', 'm', _P.OURS_ONLY, 'a metric'))
+    settle_heading: float = field(default=0.02, metadata=_about(
+        'settling tolerance', 'rad', _P.OURS_ONLY, 'a metric'))
+    controller: str = field(default="chwa", metadata=_about(
+        'control law', '—', _P.STATED, 'Table I', 'chwa'))
+    kanayama: Kanayama = field(default=Kanayama(), metadata=_about(
+        'baseline gains', '—', _P.OURS_ONLY, 'the Kanayama rows'))
+    dixon: Dixon = field(default=Dixon(), metadata=_about(
+        'gains of [9]', '—', _P.OURS_ONLY, 'the Dixon rows'))
+    aicardi: Aicardi = field(default=Aicardi(), metadata=_about(
+        'posture stabiliser gains', '—', _P.OURS_ONLY, 'the Aicardi rows'))
+    repaired: Repaired = field(default=Repaired(), metadata=_about(
+        "repaired law's k0", '—', _P.OURS_ONLY, 'the Repaired row'))
+    input_gain: tuple = field(default=(1.0, 1.0), metadata=_about(
+        'gain error of (19)', '—', _P.STATED, 'H, F known (Assumption 1)', (1.0, 1.0)))
+    system: str = field(default="sampled", metadata=_about(
+        'sampled or continuous law', '—', _P.UNSPECIFIED, 'not said'))
+    rtol: float = field(default=1e-6, metadata=_about(
+        'relative tolerance', '—', _P.OURS_ONLY, 'continuous system only'))
+    atol: float = field(default=1e-9, metadata=_about(
+        'absolute tolerance', 'SI', _P.OURS_ONLY, 'continuous system only'))
+    max_step: float = field(default=0.01, metadata=_about(
+        'largest step', 's', _P.OURS_ONLY, 'continuous system only'))
+    early_exit: float | None = field(default=None, metadata=_about(
+        'stop once settled this long', 's', _P.OURS_ONLY, 'for sweeps'))
 
     def __post_init__(self):
         if self.early_exit is not None:
@@ -714,3 +780,112 @@ class Options:
             raise ParameterError("derivative='backward' needs system='sampled': a backward "
                                  "difference over one control period has no meaning in "
                                  "the continuous system")
+
+
+#: Parameters of the table that are not fields of this module's or the robot's
+#: dataclasses: the case's (Table II) and ``simulate``'s seed.
+_OUTSIDE = {
+    ("Case", "reference"): _about("reference posture, v_r, ω_r", "m, rad; m/s, rad/s",
+                                  _P.TABLE_II, "compared below"),
+    ("Case", "robot"): _about("robot posture ρ_c, φ_c, θ_c", "m, rad, rad", _P.TABLE_II,
+                              "compared below"),
+    ("Case", "velocity"): _about("z_c(0) = (v_c, ω_c)", "m/s, rad/s", _P.UNSPECIFIED,
+                                 "not given"),
+    ("Case", "duration"): _about("horizon", "s", _P.UNSPECIFIED,
+                                 "not in the text (figures only)"),
+    ("Case", "label"): _about("run label", "—", _P.OURS_ONLY, "a name for tables"),
+    ("simulate()", "seed"): _about("seed of the draws", "—", _P.UNSPECIFIED, "not given"),
+}
+
+
+def _sources() -> dict:
+    """The parameter table's groups: name -> the instance whose values are ours."""
+    from ..model.case import Case
+    from ..model.dynamics import Robot
+    from ..model.scenarios import scenario
+
+    return {"Gains": Gains(), "Switching": Switching(), "Disturbance": Disturbance(),
+            "Options": Options(), "Kanayama": Kanayama(), "Dixon": Dixon(),
+            "Aicardi": Aicardi(), "Repaired": Repaired(), "Actuators": Actuators(),
+            "Robot": Robot(), "Case": (Case, scenario(1))}
+
+
+def _show(value) -> str:
+    if isinstance(value, (Kanayama, Dixon, Aicardi, Repaired)):
+        return f"the {type(value).__name__} rows"
+    if is_dataclass(value):
+        return "Table II below"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def parameter_table(sources: dict | None = None, *, values: bool = False):
+    """Every parameter a simulation needs, with the paper's symbol, unit and value beside
+    ours: one row per field of the parameter classes, and ``simulate``'s ``seed``.
+
+    The rows come from each field's metadata (:func:`polarsmc.base.enums.about`); a field
+    without it is refused, so a new parameter cannot miss its row.  The case's fields
+    (its reference and posture, from Table II) and the seed have theirs here.
+
+    Parameters
+    ----------
+    sources : dict, optional
+        Group name -> a dataclass instance whose field values are "ours", or a pair
+        (dataclass, instance) to tabulate only the fields of the first; default the
+        package's defaults: ``Gains``, ``Switching``, ``Disturbance``, ``Options``,
+        ``Kanayama``, ``Dixon``, ``Aicardi``, ``Repaired``, ``Actuators``, ``Robot`` and
+        ``Case`` (the fields of a case, with Scenario 1's values).
+    values : bool
+        Also return the raw values, columns ``paper value`` and ``our value`` (to compare
+        them; the other columns are for reading).
+
+    Returns
+    -------
+    DataFrame
+        Indexed by ``parameter`` (``"Gains.k0"``); columns ``symbol``, ``unit``,
+        ``paper`` (the paper's value where it states one, else "—"), ``polarsmc``,
+        ``status`` (a :class:`~polarsmc.base.enums.Provenance` label) and ``source, or
+        where the paper is silent``.
+
+    Raises
+    ------
+    ValueError
+        If a field has no metadata; the message lists every such field.
+
+    Examples
+    --------
+    >>> t = parameter_table(values=True)
+    >>> t.loc["Gains.k0", ["paper", "polarsmc", "status"]].tolist()
+    ['1.1', '1.1', 'stated']
+    >>> t.loc["Switching.brake", ["paper value", "our value"]].tolist()
+    [False, True]
+    """
+    import inspect
+
+    import pandas as pd
+
+    from .simulate import simulate
+
+    sources = _sources() if sources is None else sources
+    rows, missing = [], []
+    pairs = {g: (o if isinstance(o, tuple) else (type(o), o)) for g, o in sources.items()}
+    entries = [((group, f.name), f.metadata or _OUTSIDE.get((group, f.name)),
+                getattr(obj, f.name))
+               for group, (cls, obj) in pairs.items() for f in fields(cls)]
+    entries.append((("simulate()", "seed"), _OUTSIDE[("simulate()", "seed")],
+                    inspect.signature(simulate).parameters["seed"].default))
+    for key, meta, ours in entries:
+        if not meta:
+            missing.append(".".join(key))
+            continue
+        stated = meta["provenance"] in (_P.STATED, _P.DEPARTS)
+        row = {"parameter": ".".join(key), "symbol": meta["symbol"], "unit": meta["unit"],
+               "paper": _show(meta["paper"]) if stated else "—", "polarsmc": _show(ours),
+               "status": meta["provenance"].label,
+               "source, or where the paper is silent": meta["source"]}
+        if values:
+            row.update({"paper value": meta["paper"], "our value": ours})
+        rows.append(row)
+    if missing:
+        raise ValueError(f"parameters without metadata (dataclasses.field(metadata="
+                         f"about(...))): {missing}")
+    return pd.DataFrame(rows).set_index("parameter")

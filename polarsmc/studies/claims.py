@@ -9,9 +9,9 @@ constant, which both the check's sentence and its comparison use.
 
 "Check" here means a claim check, a statement and its outcome; not an argument check
 (:mod:`polarsmc.base.validation`), :meth:`polarsmc.sim.params.Repaired.check` or
-:func:`polarsmc.oracles.symbolic.check_position_law`.  :func:`ledger` runs them all; the book's introduction tabulates the verdicts and
-links each claim to the section with its evidence, and each chapter examines one claim at
-length.
+:func:`polarsmc.oracles.symbolic.check_position_law`.  :func:`ledger` runs them all; the
+book's introduction tabulates the verdicts and links each claim to the section with its
+evidence, and each chapter examines one claim at length.
 """
 
 from __future__ import annotations
