@@ -218,3 +218,101 @@ def test_a_field_without_metadata_is_reported():
 
     with pytest.raises(ValueError, match=r"\['Extra.bare', 'Extra.bare_too'\]"):
         P.parameter_table({"Extra": Extra()})
+
+
+# --- each formula once: g, D, A; the torques; the executor loop -------------------------
+
+def test_g_of_errors_is_g_vector_of_the_switches_and_the_row_sign():
+    from polarsmc.laws.sliding import g_of_errors, g_vector
+    from polarsmc.laws.surfaces import switch
+
+    for mode in enums.Mode:
+        for signum in enums.Signum:
+            for a, rho_e, phi_e in ((0.3, 0.02, -1.0), (-2.0, -3.0, 0.01)):
+                sign2 = -1.0 if mode == enums.Mode.REVERSE else 1.0
+                want = g_vector(a, switch(rho_e, signum, 0.05), switch(phi_e, signum, 0.05),
+                                sign2)
+                assert g_of_errors(a, rho_e, phi_e, signum, 0.05, mode) == want
+    up = g_of_errors(0.3, 1.0, 1.0, enums.Signum.SIGN, 0.05, enums.Mode.POSITION)
+    down = g_of_errors(0.3, 1.0, 1.0, enums.Signum.SIGN, 0.05, enums.Mode.REVERSE)
+    assert up[0] == down[0] and up[1] == -down[1] != 0.0
+
+
+@pytest.mark.parametrize("w_theta", [0.0, 0.05])
+def test_the_amplification_matrix_holds_the_determinant(w_theta):
+    import numpy as np
+
+    from polarsmc.laws.sliding import amplification_matrix, determinant
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        k0, s_theta = rng.uniform(0, 1.5), rng.normal(scale=0.1)
+        g1, g2 = rng.uniform(-1.4, 1.4, 2)
+        A = amplification_matrix(k0, s_theta, g1, g2, w_theta)
+        D = determinant(k0, s_theta, g2, w_theta)
+        assert A[1, 1] == D and A[0, 0] == 1.0 and A[1, 0] == 0.0
+        assert np.linalg.det(A) == pytest.approx(D, abs=1e-12)
+        u = rng.normal(size=2)                      # ds/dt = A u: u2 enters both rows
+        assert A @ u == pytest.approx([u[0] + (A[0, 1]) * u[1], D * u[1]])
+    assert np.array_equal(amplification_matrix(0.0, 0.3, 1.0, 1.0), np.eye(2))
+
+
+def test_the_torques_are_one_formula_with_the_matrix_form_as_oracle():
+    import numpy as np
+
+    from polarsmc.model import dynamics
+    from polarsmc.sim import actuators
+    from polarsmc.sim.packing import kernel_options
+
+    robot = dynamics.Robot(m=3.0, I_c=0.1, r=0.1, b=0.2, d=0.02)
+    opt = kernel_options(robot=robot)
+    assert dynamics.torque_constants(robot) == (opt.tau_m, opt.tau_i, opt.tau_f, opt.tau_b)
+    rng = np.random.default_rng(0)
+    v, w, u1, u2 = rng.normal(size=(4, 30))
+    vec = dynamics.torque_pair.py_func(v, w, u1, u2, *dynamics.torque_constants(robot))
+    for k in range(30):
+        loop = actuators.torques(v[k], w[k], u1[k], u2[k], opt)
+        assert loop == (vec[0][k], vec[1][k])        # bit for bit, the loop's formula
+        np.testing.assert_allclose(loop, dynamics.computed_torque(
+            (v[k], w[k]), (0.0, 0.0), (u1[k], u2[k]), robot), rtol=1e-12, atol=1e-12)
+    rec = {"v": v[None], "omega": w[None], "u1": u1[None], "u2": u2[None]}
+    assert np.array_equal(dynamics.wheel_torques(rec, 0, robot), np.stack(vec, axis=-1))
+
+
+class _Reversed:
+    """An executor whose futures finish in reverse order of submission."""
+
+    def __init__(self):
+        self.order = []
+
+    def submit(self, fn, *args):
+        from concurrent.futures import Future
+
+        f = Future()
+        self.order.append((f, fn, args))
+        return f
+
+    def finish(self):
+        for f, fn, args in reversed(self.order):
+            f.set_result(fn(*args))
+
+
+def test_run_tasks_keeps_the_order_of_the_tasks():
+    from polarsmc.studies.experiments import run_tasks
+
+    tasks = [(i, 2) for i in range(5)]
+    seen = []
+    assert run_tasks(pow, tasks, done=seen.append) == [i * i for i in range(5)]
+    assert seen == tasks
+    ex = _Reversed()
+    real_submit = ex.submit
+
+    def submit(fn, *args):
+        f = real_submit(fn, *args)
+        if len(ex.order) == len(tasks):
+            ex.finish()
+        return f
+    ex.submit = submit
+    seen.clear()
+    assert run_tasks(pow, tasks, executor=ex, done=seen.append) == [i * i for i in range(5)]
+    assert seen == tasks
