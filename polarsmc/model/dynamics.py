@@ -139,8 +139,8 @@ def torque_constants(robot: Robot) -> tuple[float, float, float, float]:
 
     Examples
     --------
-    >>> torque_constants(Robot())
-    (0.25, 0.0525, 0.0125, 0.25)
+    >>> [round(c, 12) for c in torque_constants(Robot())]
+    [0.25, 0.0525, 0.0125, 0.25]
     """
     r = robot
     return 0.5 * r.r * r.m, 0.5 * r.r * r.I0 / r.b, 0.5 * r.r * r.m * r.d, r.b
