@@ -226,7 +226,7 @@ class Disturbance:
     'worst'
     """
 
-    kind: str = field(default="gaussian", metadata=_about(
+    kind: str = field(default=DisturbanceKind.GAUSSIAN.label, metadata=_about(
         'law of f', '—', _P.STATED, 'Sec. IV, mean 0', 'gaussian'))
     variance: float = field(default=0.5, metadata=_about(
         'variance of f_i', '(m/s²)², (rad/s²)²', _P.STATED, 'Sec. IV', 0.5))
@@ -700,15 +700,15 @@ class Options:
         'control period Δt', 's', _P.UNSPECIFIED, 'zero-order hold'))
     substeps: int = field(default=1, metadata=_about(
         'RK4 steps per Δt', '—', _P.UNSPECIFIED, 'integrator not given'))
-    derivative: str = field(default="kinematic", metadata=_about(
+    derivative: str = field(default=Derivative.KINEMATIC.label, metadata=_about(
         'reading of d/dt|s_θ| in (20)', '—', _P.UNSPECIFIED, 'implicit; chapter 4'))
-    signum: str = field(default="sat", metadata=_about(
+    signum: str = field(default=Signum.SAT.label, metadata=_about(
         'sgn replaced by', '—', _P.STATED, 'Sec. IV', 'sat'))
     boundary_layer: float = field(default=0.05, metadata=_about(
         'saturation width', 'that of its argument', _P.UNSPECIFIED, 'width not given'))
     rho_eps: float = field(default=0.01, metadata=_about(
         'ρ_ε', 'm', _P.STATED, 'Sec. III, IV', 0.01))
-    origin: str = field(default="joint", metadata=_about(
+    origin: str = field(default=Origin.JOINT.label, metadata=_about(
         'rule for ρ < ρ_ε', '—', _P.UNSPECIFIED,
         "'for ρ_c, ρ_r < ρ_ε': both or either? chapter 7"))
     det_tol: float = field(default=1e-3, metadata=_about(
@@ -719,7 +719,7 @@ class Options:
         'settling tolerance', 'm', _P.OURS_ONLY, 'a metric'))
     settle_heading: float = field(default=0.02, metadata=_about(
         'settling tolerance', 'rad', _P.OURS_ONLY, 'a metric'))
-    controller: str = field(default="chwa", metadata=_about(
+    controller: str = field(default=Controller.CHWA.label, metadata=_about(
         'control law', '—', _P.STATED, 'Table I', 'chwa'))
     kanayama: Kanayama = field(default=Kanayama(), metadata=_about(
         'baseline gains', '—', _P.OURS_ONLY, 'the Kanayama rows'))
@@ -731,7 +731,7 @@ class Options:
         "repaired law's k0", '—', _P.OURS_ONLY, 'the Repaired row'))
     input_gain: tuple = field(default=(1.0, 1.0), metadata=_about(
         'gain error of (19)', '—', _P.STATED, 'H, F known (Assumption 1)', (1.0, 1.0)))
-    system: str = field(default="sampled", metadata=_about(
+    system: str = field(default=System.SAMPLED.label, metadata=_about(
         'sampled or continuous law', '—', _P.UNSPECIFIED, 'not said'))
     rtol: float = field(default=1e-6, metadata=_about(
         'relative tolerance', '—', _P.OURS_ONLY, 'continuous system only'))
