@@ -12,13 +12,21 @@ Examples
 'diverged'
 >>> Derivative.from_name("exact") is Derivative.EXACT
 True
+>>> Origin.names()
+('cartesian', 'freeze', 'joint')
+
+Each discrete option's names are defined here once: the parameters validate against
+:meth:`~_Named.names` (:data:`polarsmc.sim.params.DERIVATIVES` and its siblings are these
+tuples), the compiled code receives :meth:`~_Named.from_name`'s integer, and the command
+line offers the same names as its ``choices``.
 """
 
 from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System"]
+__all__ = ["Mode", "Status", "Signum", "Derivative", "Origin", "Controller", "System",
+           "DisturbanceKind", "Provenance", "about"]
 
 
 class _Named(IntEnum):
@@ -26,14 +34,32 @@ class _Named(IntEnum):
 
     @property
     def label(self) -> str:
+        """The member's word in the Python API (its name in lower case)."""
         return self.name.lower()
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
+        """The members' :attr:`label`, in the order of their codes.
+
+        Returns
+        -------
+        tuple of str
+        """
         return tuple(m.label for m in cls)
 
     @classmethod
     def from_name(cls, name: str):
+        """The member whose name is ``name`` in any case (:exc:`KeyError` if none).
+
+        Parameters
+        ----------
+        name : str
+            One of :meth:`names`.
+
+        Returns
+        -------
+        _Named
+        """
         return cls[name.upper()]
 
 
@@ -101,3 +127,64 @@ class System(_Named):
 
     SAMPLED = 0     #: the law sampled every dt with a zero-order hold
     CONTINUOUS = 1  #: the law at every instant, adaptive Dormand-Prince 5(4)
+
+
+class DisturbanceKind(_Named):
+    """Which disturbance ``f`` acts (:class:`polarsmc.sim.params.Disturbance`)."""
+
+    GAUSSIAN = 0    #: Section IV's independent normal draws
+    CLIPPED = 1     #: the same draws clipped to ``|f_i| <= bound``
+    NONE = 2        #: f = 0
+    CONSTANT = 3    #: f = (bound, bound)
+    SINE = 4        #: f = bound (sin w t, cos w t)
+    WORST = 5       #: f = -bound sgn(A^T s), set by the loop from the state
+
+
+class Provenance(_Named):
+    """Where a parameter's value comes from, against the paper (the parameter table,
+    :func:`polarsmc.sim.params.parameter_table`)."""
+
+    STATED = 0       #: the paper gives the value and our default equals it
+    DEPARTS = 1      #: the paper gives a value and we deliberately use another
+    UNSPECIFIED = 2  #: a simulation needs it, the paper does not give it: our choice
+    OURS_ONLY = 3    #: a parameter of a tool beyond the paper
+    TABLE_II = 4     #: a scenario's data, compared with Table II entry by entry
+
+    @property
+    def label(self) -> str:
+        return _PROVENANCE_LABELS[self]
+
+
+_PROVENANCE_LABELS = {0: "stated", 1: "departs", 2: "unspecified", 3: "ours only",
+                      4: "Table II"}
+
+
+def about(symbol: str, unit: str, provenance: Provenance, source: str, paper=None) -> dict:
+    """The metadata of a parameter's dataclass field: its row of the parameter table
+    (:func:`polarsmc.sim.params.parameter_table`).
+
+    Parameters
+    ----------
+    symbol : str
+        The paper's symbol, or what the parameter is where the paper has none.
+    unit : str
+        Its unit (the radian counts as 1).
+    provenance : Provenance
+        Where its value comes from.
+    source : str
+        Where the paper gives it, or what it says instead.
+    paper : object, optional
+        The paper's value, for ``STATED`` and ``DEPARTS``.
+
+    Returns
+    -------
+    dict
+        ``symbol``, ``unit``, ``provenance``, ``source`` and ``paper``.
+
+    Examples
+    --------
+    >>> about("k_1", "1/s", Provenance.STATED, "Sec. IV", 2.0)["provenance"].label
+    'stated'
+    """
+    return {"symbol": symbol, "unit": unit, "provenance": Provenance(provenance),
+            "source": source, "paper": paper}
