@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from .params import Options
+
 
 __all__ = ["summary_records", "settling_time", "total_variation", "converged"]
 
@@ -134,17 +136,17 @@ def total_variation(signal) -> float:
     return float(np.abs(np.diff(x)).sum())
 
 
-def converged(summary, distance: float = 0.05, heading: float = 0.02):
+def converged(summary, distance: float | None = None, heading: float | None = None):
     """Which runs of a summary ended ``ok`` within ``distance`` (m) and ``heading`` (rad).
 
     Parameters
     ----------
     summary : DataFrame or list of dict
         :meth:`SimResult.summary` or :meth:`SimResult.summary_records`.
-    distance : float
-        Largest final distance (m).
-    heading : float
-        Largest final ``|theta_e|`` (rad).
+    distance : float, optional
+        Largest final distance (m); default ``Options().settle_distance``.
+    heading : float, optional
+        Largest final ``|theta_e|`` (rad); default ``Options().settle_heading``.
 
     Returns
     -------
@@ -157,6 +159,10 @@ def converged(summary, distance: float = 0.05, heading: float = 0.02):
     ...            {"status": "diverged", "position_error": 0.0, "heading_error": 0.0}]).tolist()
     [True, False]
     """
+    if distance is None or heading is None:
+        o = Options()
+        distance = o.settle_distance if distance is None else distance
+        heading = o.settle_heading if heading is None else heading
     if isinstance(summary, list):
         return np.array([r["status"] == "ok" and r["position_error"] < distance
                          and abs(r["heading_error"]) < heading for r in summary])

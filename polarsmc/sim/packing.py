@@ -12,7 +12,7 @@ import numpy as np
 
 from ..base.enums import Derivative, Origin, Signum, System
 from .layout import GAINS, N_LAW, STATE, TALLY, KernelOptions, LawGains
-from ..model.dynamics import Robot
+from ..model.dynamics import Robot, torque_constants
 from .params import Actuators, Disturbance, Gains, Options, Switching
 from .registry import spec
 
@@ -81,6 +81,7 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
     rb = Robot() if robot is None else robot
     sw = Switching() if switching is None else switching
     entry = spec(o.controller)
+    tau_m, tau_i, tau_f, tau_b = torque_constants(rb)
     d = Disturbance() if disturbance is None else disturbance
     act = Actuators() if actuators is None else actuators
     f_period = 0.0 if d.kind == "none" else (o.dt if d.sample_period is None
@@ -100,8 +101,7 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         max_step=o.max_step, f_period=f_period,
         worst=d.kind == "worst", f_bound=d.bound,
         hold=0.0 if o.early_exit is None else o.early_exit,
-        tau_m=0.5 * rb.r * rb.m, tau_i=0.5 * rb.r * rb.I0 / rb.b, tau_f=0.5 * rb.r * rb.m * rb.d,
-        tau_b=rb.b, wheel_r=rb.r, limited=act.bounded, v_max=_or_inf(act.speed),
+        tau_m=tau_m, tau_i=tau_i, tau_f=tau_f, tau_b=tau_b, wheel_r=rb.r, limited=act.bounded, v_max=_or_inf(act.speed),
         w_max=_or_inf(act.turn_rate), alpha_max=_or_inf(act.wheel_acceleration),
         tau_max=_or_inf(act.torque), supervised=entry.supervised, n_states=entry.n_states,
         law=_packed(entry, o))
