@@ -1,9 +1,16 @@
 """Where numba keeps polarsmc's compiled code, chosen before any function is compiled.
 
 numba invalidates a cached function only when its own source file changes, not when a
-function it calls (and compiled into itself) changes in another file: a stale loop could
-run an old law.  So the cache lives in a directory named after a hash of all of polarsmc's
-source files, and any change to any of them starts a fresh cache.  The directory is, in
+function or constant it compiled in from another file changes: a stale loop could run an
+old law.  So the cache lives in a directory named after a hash (:func:`source_hash`) of
+the sources of compiled code, subpackages included: every module under the package that
+imports numba, and every package module those import, transitively (through any
+``import`` statement, top-level or not; compiled code reaches another module's functions
+and constants only through one).  A ``NamedTuple`` module such as ``layout`` is covered
+because the kernels import it; output modules such as ``plotting``, ``cli`` or ``files``
+are not, so an edit there compiles nothing again.  The rule is computed from the sources,
+not listed, so it cannot go stale; the import statements are found by a textual scan that
+the tests check against Python's own parser.  The directory is, in
 order: ``$NUMBA_CACHE_DIR`` if the user set it, the package's own ``__pycache__``, a
 per-user cache directory, and as a last resort a temporary directory (with one warning):
 a read-only install still runs, it only compiles again in each new process.
@@ -13,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shutil
 import tempfile
 import warnings
@@ -24,12 +32,102 @@ TARGET: Path | None = None
 _RETRIED: set = set()
 
 
-def source_hash() -> str:
-    """A short hash of every ``.py`` file of the package (names and contents)."""
+_FROM = re.compile(r"^[ \t]*from[ \t]+([.\w]+)[ \t]+import[ \t]*(\([^)]*\)|.*(?:\\\n.*)*)",
+                   re.M)
+_IMPORT = re.compile(r"^[ \t]*import[ \t]+(.*(?:\\\n.*)*)", re.M)
+
+
+def _names(text: str) -> list[str]:
+    """The imported names of an import list: ``a.b as c, d`` gives ``['a.b', 'd']``."""
+    text = re.sub(r"#.*", "", text).replace("\\\n", " ").strip("() \t\n")
+    return [part.split()[0] for part in text.split(";")[0].split(",") if part.split()]
+
+
+def _module_file(root: Path, parts) -> Path | None:
+    """The file of the package module ``parts`` (a module or a subpackage), if any."""
+    base = root.joinpath(*parts)
+    for candidate in (base.with_suffix(".py") if parts else None, base / "__init__.py"):
+        if candidate is not None and candidate.is_file():
+            return candidate
+    return None
+
+
+def _scan(root: Path, path: Path) -> tuple[bool, set[Path]]:
+    """Whether the module at ``path`` imports numba, and the package files it imports."""
+    text = path.read_text(encoding="utf-8")
+    package = list(path.relative_to(root).parent.parts)
+    numba, modules = False, []
+    for dotted in (n for m in _IMPORT.finditer(text) for n in _names(m.group(1))):
+        parts = dotted.split(".")
+        numba |= parts[0] == "numba"
+        if parts[0] == root.name:
+            modules += [parts[1:i] for i in range(1, len(parts) + 1)]
+    for m in _FROM.finditer(text):
+        dotted, names = m.group(1), _names(m.group(2))
+        level = len(dotted) - len(dotted.lstrip("."))
+        parts = [p for p in dotted[level:].split(".") if p]
+        if level == 0:
+            numba |= parts[0] == "numba"
+            if parts[0] != root.name:
+                continue
+            base = parts[1:]
+        elif level - 1 <= len(package):
+            base = package[:len(package) - (level - 1)] + parts
+        else:
+            continue
+        modules += [base] + [base + [n] for n in names if n != "*"]
+    found = {_module_file(root, parts) for parts in modules}
+    return numba, found - {None}
+
+
+def compiled_sources(root: Path = PACKAGE) -> list[Path]:
+    """The sources of compiled code: the modules that import numba and the package modules
+    they import, transitively (see the module's docstring).
+
+    Parameters
+    ----------
+    root : Path
+        The package directory (its name is the package's); default polarsmc's own.
+
+    Returns
+    -------
+    list of Path
+        The files, sorted.
+    """
+    files = sorted(p for p in root.rglob("*.py") if "__pycache__" not in p.parts)
+    scans = {p: _scan(root, p) for p in files}
+    todo = [p for p in files if scans[p][0]]
+    covered = set(todo)
+    while todo:
+        for q in scans[todo.pop()][1] - covered:
+            covered.add(q)
+            todo.append(q)
+    return sorted(covered)
+
+
+def source_hash(root: Path = PACKAGE) -> str:
+    """A short hash of :func:`compiled_sources` under ``root``: their paths and contents.
+
+    Parameters
+    ----------
+    root : Path
+        The package directory; default polarsmc's own.
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits, the name of the cache directory after ``numba-``.
+
+    Examples
+    --------
+    >>> len(source_hash()), source_hash() == source_hash(PACKAGE)
+    (16, True)
+    """
     h = hashlib.sha256()
-    for path in sorted(PACKAGE.glob("*.py")):
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
+    for path in compiled_sources(root):
+        data = path.read_bytes()
+        h.update(f"{path.relative_to(root).as_posix()}\0{len(data)}\0".encode())
+        h.update(data)
     return h.hexdigest()[:16]
 
 
