@@ -1,36 +1,72 @@
-"""Where numba keeps polarsmc's compiled code, chosen before any function is compiled.
+"""Where and how numba caches polarsmc's compiled code, set up before any function is compiled.
 
-numba invalidates a cached function only when its own source file changes, not when a
-function or constant it compiled in from another file changes: a stale loop could run an
-old law.  So the cache lives in a directory named after a hash (:func:`source_hash`) of
-the sources of compiled code, subpackages included: every module under the package that
-imports numba, and every package module those import, transitively (through any
-``import`` statement, top-level or not; compiled code reaches another module's functions
-and constants only through one).  A ``NamedTuple`` module such as ``layout`` is covered
-because the kernels import it; output modules such as ``plotting``, ``cli`` or ``files``
-are not, so an edit there compiles nothing again.  The rule is computed from the sources,
-not listed, so it cannot go stale; the import statements are found by a textual scan that
-the tests check against Python's own parser.  The directory is, in
-order: ``$NUMBA_CACHE_DIR`` if the user set it, the package's own ``__pycache__``, a
-per-user cache directory, and as a last resort a temporary directory (with one warning):
-a read-only install still runs, it only compiles again in each new process.
+Scope.  Only polarsmc's own functions use this cache: a locator put first in numba's list
+(:class:`Locator`) claims a function whose source file is inside the package and points it
+at ``<root>/numba-<key>/<its subpackage's path>``; any other ``@njit(cache=True)`` function
+of the process (a user's, a test's) is cached wherever numba would cache it without
+polarsmc (``numba.config.CACHE_DIR`` is left alone), so this module never reads, checks or
+deletes a file it did not write.  ``$NUMBA_CACHE_LOCATOR_CLASSES``, if set, replaces
+numba's list and with it this locator.
+
+Key.  numba invalidates a cached function only when its own source file changes, not when
+a function or constant it compiled in from another file changes: a stale loop could run an
+old law.  So the directory is named after a hash (:func:`source_hash`) of the sources of
+compiled code, subpackages included: every module under the package that imports numba,
+and every package module those import, transitively (through any ``import`` statement,
+top-level or not; compiled code reaches another module's functions and constants only
+through one).  A ``NamedTuple`` module such as ``layout`` is covered because the kernels
+import it; output modules such as ``plotting``, ``cli`` or ``files`` are not, so an edit
+there compiles nothing again.  The rule is computed from the sources, not listed, so it
+cannot go stale; the import statements are found by a textual scan that the tests check
+against Python's own parser.
+
+Checks.  Every index and object file written here starts with :data:`MAGIC` and the SHA-256
+of the rest (:class:`CheckedFile`, which takes the place of numba's ``IndexDataCacheFile``
+and is numba's own for any file outside this cache).  numba reads a file only after its
+checksum matches, so nothing is unpickled that this cache did not write whole, and a
+damaged file (a truncated index, an object whose code or section table is garbled, which
+made LLVM abort the process on every run) is deleted, with one warning, and its function
+compiled again.
+
+Location.  The root is, in order: ``$NUMBA_CACHE_DIR`` if the user set it, the package's own
+``__pycache__``, a per-user cache directory, and as a last resort a temporary directory
+(with one warning): a read-only install still runs, it only compiles again in each new
+process.
+
+Warnings are :class:`CacheWarning` (a ``RuntimeWarning``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import io
 import os
+import pickle
 import re
 import shutil
 import tempfile
 import warnings
 from pathlib import Path
 
+from numba.core import caching
+
 PACKAGE = Path(__file__).resolve().parent
 #: The cache directory in use (set by :func:`configure`).
 TARGET: Path | None = None
-_RETRIED: set = set()
+#: The first bytes of every file this cache writes; the 32-byte SHA-256 of the rest follows.
+MAGIC = b"polarsmc-numba-cache\n"
 
+
+class CacheWarning(RuntimeWarning):
+    """A problem with the compiled-code cache: the run goes on, compiling if need be."""
+
+
+def _warn(message: str) -> None:
+    warnings.warn(f"polarsmc: {message}", CacheWarning, stacklevel=3)
+
+
+# -- the key -----------------------------------------------------------------------------
 
 _FROM = re.compile(r"^[ \t]*from[ \t]+([.\w]+)[ \t]+import[ \t]*(\([^)]*\)|.*(?:\\\n.*)*)",
                    re.M)
@@ -131,6 +167,8 @@ def source_hash(root: Path = PACKAGE) -> str:
     return h.hexdigest()[:16]
 
 
+# -- the location ------------------------------------------------------------------------
+
 def _writable(directory: Path) -> bool:
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -156,160 +194,139 @@ def cache_root() -> tuple[Path, bool]:
 
 
 def configure() -> Path:
-    """Point numba's cache at ``<root>/numba-<source hash>``; returns that directory."""
-    import numba
-
+    """Cache polarsmc's compiled code in ``<root>/numba-<source hash>``; returns that
+    directory.  Call before any of the package's compiled functions is defined."""
     root, persistent = cache_root()
     if not persistent:
-        warnings.warn("polarsmc: no writable cache directory (package, $NUMBA_CACHE_DIR, "
-                      f"{_user_cache()}); compiled code is cached in {root} for this "
-                      "process only", RuntimeWarning, stacklevel=3)
+        _warn(f"no writable cache directory (package, $NUMBA_CACHE_DIR, {_user_cache()}); "
+              f"compiled code is cached in {root} for this process only")
     global TARGET
-    target = root / f"numba-{source_hash()}"
-    numba.config.CACHE_DIR = str(target)
-    TARGET = target
+    TARGET = root / f"numba-{source_hash()}"
     if root == PACKAGE / "__pycache__":          # ours alone: drop caches of older sources
         for old in root.glob("numba-*"):
-            if old != target:
+            if old != TARGET:
                 shutil.rmtree(old, ignore_errors=True)
-    if persistent and target.is_dir():
-        verify(target)
-    return target
+    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+    if Locator not in impl._locator_classes:
+        impl._locator_classes.insert(0, Locator)
+    if not issubclass(caching.IndexDataCacheFile, CheckedFile):
+        caching.IndexDataCacheFile = CheckedFile
+    return TARGET
 
 
-def _entries(target: Path):
-    return sorted(p for p in target.rglob("*") if p.suffix in (".nbi", ".nbc"))
+def _ours(path) -> bool:
+    """Whether ``path`` is inside the cache directory in use."""
+    return TARGET is not None and Path(path).resolve().is_relative_to(TARGET.resolve())
 
 
-def _group(path: Path) -> list[Path]:
-    """A cached function's index and its object files: ``name-LINE.pyXY[.N].nb?``."""
-    stem = path.name.split(".py")[0]
-    return [p for p in path.parent.iterdir() if p.name.split(".py")[0] == stem]
+class Locator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+    """numba's cache locator for a function defined in the package: the function is cached
+    in :data:`TARGET`, in the subdirectory of its module's subpackage.  Other functions are
+    left to numba's own locators."""
+
+    def __init__(self, py_func, py_file):
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        subpackage = Path(py_file).resolve().parent.relative_to(PACKAGE)
+        self._cache_path = str(TARGET / subpackage)
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        """This locator for a function of the package; ``None`` for any other."""
+        if TARGET is None or not Path(py_file).resolve().is_relative_to(PACKAGE):
+            return None
+        return cls(py_func, py_file)
+
+    def get_cache_path(self):
+        return self._cache_path
+
+    def ensure_cache_path(self):
+        """Make the directory; if it cannot be made, saving fails later, with a warning."""
+        with contextlib.suppress(OSError):
+            os.makedirs(self._cache_path, exist_ok=True)
 
 
-def _elf_ok(blob: bytes) -> bool:
-    """The ELF header of an object file is consistent with its length (a garbled or cut
-    object makes LLVM abort the whole process, so it must be caught before)."""
-    import struct
+# -- the checks --------------------------------------------------------------------------
 
-    if len(blob) < 64 or blob[:4] != b"\x7fELF" or blob[4] != 2 or blob[5] != 1:
-        return False
-    e_shoff, = struct.unpack_from("<Q", blob, 0x28)
-    e_shentsize, e_shnum, e_shstrndx = struct.unpack_from("<HHH", blob, 0x3A)
-    return (e_shentsize == 64 and 0 < e_shnum and e_shstrndx < e_shnum
-            and e_shoff + e_shnum * e_shentsize <= len(blob))
-
-
-def _blobs(obj):
-    if isinstance(obj, bytes):
-        yield obj
-    elif isinstance(obj, (tuple, list)):
-        for x in obj:
-            yield from _blobs(x)
+def _payload(blob: bytes) -> bytes | None:
+    """The content of a file this cache wrote, or ``None`` if its checksum does not match."""
+    head, payload = blob[:len(MAGIC) + 32], blob[len(MAGIC) + 32:]
+    if head != MAGIC + hashlib.sha256(payload).digest():
+        return None
+    return payload
 
 
 def intact(path: Path) -> bool:
-    """Whether numba can read a cache file: an index unpickles, an object file unpickles
-    and its ELF object is whole.  numba writes both by rename, so a file that fails this
-    was damaged afterwards."""
-    import pickle
+    """Whether a cache file is whole: its content matches the checksum it was written with
+    (nothing of it is unpickled or otherwise run)."""
+    return _payload(Path(path).read_bytes()) is not None
 
+
+def _read(path: str) -> bytes | None:
+    """The checked content of a cache file; ``None`` if it is absent, or damaged (it is then
+    deleted, with a warning, unless another process has meanwhile replaced it)."""
     try:
         with open(path, "rb") as f:
-            if path.suffix == ".nbi":
-                pickle.load(f)
-                pickle.loads(f.read())
-                return True
-            data = pickle.loads(f.read())
-    except Exception:  # noqa: BLE001 - whatever a damaged pickle raises
-        return False
-    elves = [b for b in _blobs(data) if b[:4] == b"\x7fELF"]
-    return bool(elves) and all(_elf_ok(b) for b in elves)
+            blob, read = f.read(), os.fstat(f.fileno())
+    except OSError:                     # absent, a directory, unreadable: not in the cache
+        return None
+    payload = _payload(blob)
+    if payload is None:
+        with contextlib.suppress(OSError):
+            now = os.stat(path)
+            if (now.st_dev, now.st_ino) == (read.st_dev, read.st_ino):
+                os.unlink(path)
+        _warn(f"discarded a damaged compiled-code cache file ({path}); its function is "
+              "compiled again")
+    return payload
 
 
-#: Sizes and modification times of the cache files last found intact: a file that has not
-#: changed since is not unpickled again.
-STAMP = "polarsmc-intact.json"
+class CheckedFile(caching.IndexDataCacheFile):
+    """numba's index and data files of a cached function; in :data:`TARGET` each is written
+    with :data:`MAGIC` and its checksum, and read only if the checksum matches (elsewhere
+    it is numba's own, unchanged)."""
 
+    def __init__(self, cache_path, filename_base, source_stamp):
+        super().__init__(cache_path, filename_base, source_stamp)
+        self._checked = _ours(cache_path)
 
-def _signature(path: Path) -> list:
-    st = path.stat()
-    return [st.st_size, st.st_mtime_ns]
+    def _load_index(self):
+        if not self._checked:
+            return super()._load_index()
+        payload = _read(self._index_path)
+        if payload is None:
+            return {}
+        stream = io.BytesIO(payload)
+        if pickle.load(stream) != self._version:     # another numba: do not read on
+            return {}
+        stamp, overloads = pickle.loads(stream.read())
+        return overloads if stamp == self._source_stamp else {}
 
+    def _load_data(self, name):
+        if not self._checked:
+            return super()._load_data(name)
+        payload = _read(self._data_path(name))
+        if payload is None:                          # numba's load() compiles on OSError
+            raise FileNotFoundError(self._data_path(name))
+        return pickle.loads(payload)
 
-def _unchanged(path: Path, sig: list) -> bool:
-    try:
-        return _signature(path) == sig
-    except FileNotFoundError:
-        return False
-
-
-def verify(target: Path) -> int:
-    """Delete the cached functions any of whose files is damaged (a truncated index, a
-    garbled object file), so that numba compiles them again instead of failing, or LLVM
-    aborting.  Files unchanged since they were last found intact are not read again.
-    Returns how many files were discarded."""
-    import json
-
-    try:
-        known = json.loads((target / STAMP).read_text())
-    except (OSError, ValueError):
-        known = {}
-    bad, seen = set(), {}
-    for path in _entries(target):
-        if path in bad:
-            continue
-        rel = str(path.relative_to(target))
+    def save(self, key, data):
+        if not self._checked:
+            return super().save(key, data)
         try:
-            sig = _signature(path)
-        except FileNotFoundError:           # removed by another process meanwhile
-            continue
-        if known.get(rel) == sig or intact(path):
-            seen[rel] = sig
-        elif _unchanged(path, sig):         # still the very file that failed: damaged
-            bad.update(_group(path))
-        # else: another process replaced it (numba writes by rename) while it was read
-    for path in bad:
-        try:
-            path.unlink()
-        except OSError:
-            pass
-    if seen != known:
-        try:
-            tmp = target / f"{STAMP}.{os.getpid()}.tmp"
-            tmp.write_text(json.dumps({k: v for k, v in seen.items()
-                                       if not (target / k) in bad}))
-            os.replace(tmp, target / STAMP)
-        except OSError:
-            pass
-    if bad:
-        warnings.warn(f"polarsmc: discarded {len(bad)} damaged compiled-code cache file(s) "
-                      f"in {target}; they are compiled again", RuntimeWarning, stacklevel=3)
-    return len(bad)
+            super().save(key, data)
+        except OSError as exc:
+            _warn(f"could not write compiled code to {self._cache_path} ({exc}); it is "
+                  "compiled again in the next process")
 
-
-def purge(target: Path) -> None:
-    """Delete every cached file (after numba failed to load one)."""
-    for p in _entries(target):
-        try:
-            p.unlink()
-        except OSError:
-            pass
-
-
-def call_recovering(func, *args):
-    """Call a compiled function; if loading its cached code fails (a corrupted file the
-    manifest did not know), discard the cache, warn, and compile afresh."""
-    import pickle
-
-    try:
-        return func(*args)
-    except (pickle.UnpicklingError, EOFError, UnicodeDecodeError) as exc:
-        if TARGET is None or not _entries(TARGET) or id(func) in _RETRIED:
-            raise
-        purge(TARGET)
-        _RETRIED.add(id(func))
-        warnings.warn(f"polarsmc: the compiled-code cache in {TARGET} could not be read "
-                      f"({type(exc).__name__}); it was discarded and the code compiled "
-                      "again", RuntimeWarning, stacklevel=3)
-        return func(*args)
+    @contextlib.contextmanager
+    def _open_for_write(self, filepath):
+        if not self._checked:
+            with super()._open_for_write(filepath) as f:
+                yield f
+            return
+        buffer = io.BytesIO()
+        yield buffer
+        payload = buffer.getvalue()
+        with super()._open_for_write(filepath) as f:
+            f.write(MAGIC + hashlib.sha256(payload).digest() + payload)

@@ -14,7 +14,6 @@ from collections.abc import Sequence
 import numpy as np
 
 from . import checks
-from ._numba_cache import call_recovering
 from .baselines import applies
 from .case import Case
 from .disturbance import Draws
@@ -148,8 +147,8 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
         draws.fill(dist, k, m)
-        call_recovering(kernel, k, k_stop, n_steps, rec_every, state, gains_rec, opt,
-                        seg_t, seg_v, seg_w, n_seg, dist, tally, rec, final)
+        kernel(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
+               n_seg, dist, tally, rec, final)
         k = k_stop + 1
 
     time = np.arange(n_rec) * (rec_every * dt) if n_rec else np.zeros(0)

@@ -1,7 +1,9 @@
-"""The compiled-code cache: a read-only install and corrupted cache files never stop a run."""
+"""The compiled-code cache: a read-only install and corrupted cache files never stop a run,
+and a damaged file is discarded once, not met again by every run."""
 
 import os
 import shutil
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +15,9 @@ from polarsmc import _numba_cache
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN = "import polarsmc as P; print(P.simulate(P.scenario(1), duration=0.1).status)"
+#: One small compiled function: damaging its cache costs a second to compile again.
+SMALL = "from polarsmc.kinematics import wrap_angle; print(wrap_angle(7.0))"
+SMALL_OUT = "0.7168146928204138"
 
 
 def _python(code, env, cwd):
@@ -30,9 +35,6 @@ def test_intact_cache_files_pass_the_check():
 
 def test_cache_directory_is_named_after_the_sources():
     assert polarsmc.CACHE_DIR.name == f"numba-{_numba_cache.source_hash()}"
-    import numba
-
-    assert numba.config.CACHE_DIR == str(polarsmc.CACHE_DIR)
 
 
 def test_read_only_install_runs_with_one_warning(tmp_path):
@@ -56,70 +58,110 @@ def test_read_only_install_runs_with_one_warning(tmp_path):
 
 @pytest.fixture(scope="module")
 def warm_cache(tmp_path_factory):
-    """A cache of our own, seeded from the package's if there is one."""
+    """A cache of our own holding the loop and SMALL, seeded from the package's."""
     root = tmp_path_factory.mktemp("cache")
     if polarsmc.CACHE_DIR.is_dir():
         shutil.copytree(polarsmc.CACHE_DIR, root / polarsmc.CACHE_DIR.name)
-    r = _python(RUN, {"NUMBA_CACHE_DIR": str(root)}, ROOT)
+    r = _python(RUN + "\n" + SMALL, {"NUMBA_CACHE_DIR": str(root)}, ROOT)
     assert r.returncode == 0, r.stderr
     return root / polarsmc.CACHE_DIR.name
 
 
-def _loop_files(target):
-    idx = next(target.rglob("loop.run_block-*.nbi"))
-    return idx, sorted(idx.parent.glob(idx.name.split(".py")[0] + ".py*.nbc"))
-
-
-def test_a_file_replaced_while_it_is_checked_is_not_discarded(warm_cache, tmp_path,
-                                                              monkeypatch, recwarn):
-    """Another process renames a new version of a cache file into place while verify()
-    reads the old one: the read fails, but nothing is damaged, so nothing is deleted
-    and nothing is said; a file that fails and is still the same file is discarded."""
+def _copy(warm_cache, tmp_path):
     target = tmp_path / warm_cache.name
     shutil.copytree(warm_cache, target)
-    index, objects = _loop_files(target)
-    (target / _numba_cache.STAMP).unlink(missing_ok=True)
-    real = _numba_cache.intact
-
-    def racing(path):
-        if path == index:                    # the writer's rename lands mid-read
-            data = path.read_bytes()
-            tmp = path.with_suffix(".tmp")
-            tmp.write_bytes(data + b"")
-            os.utime(tmp, ns=(1, 1))
-            os.replace(tmp, path)
-            return False
-        return real(path)
-
-    monkeypatch.setattr(_numba_cache, "intact", racing)
-    assert _numba_cache.verify(target) == 0
-    assert index.exists() and all(p.exists() for p in objects)
-    assert not [w for w in recwarn if "polarsmc:" in str(w.message)]
-    # the check can fail: the same failure on an unchanged file discards its group
-    monkeypatch.setattr(_numba_cache, "intact", lambda p: p != index and real(p))
-    (target / _numba_cache.STAMP).unlink(missing_ok=True)
-    with pytest.warns(RuntimeWarning, match="discarded"):
-        assert _numba_cache.verify(target) >= 2
-    assert not index.exists()
+    return target
 
 
-@pytest.mark.parametrize("damage", ["truncated index", "garbled object", "cut object"])
-def test_a_corrupted_cache_is_discarded_and_recompiled(damage, warm_cache, tmp_path):
-    target = tmp_path / warm_cache.name
-    shutil.copytree(warm_cache, target)
-    index, objects = _loop_files(target)
-    if damage == "truncated index":
-        index.write_bytes(index.read_bytes()[:20])
-    elif damage == "garbled object":
-        data = bytearray(objects[0].read_bytes())
-        data[100:200] = b"x" * 100
-        objects[0].write_bytes(bytes(data))
+def _files(target, function):
+    """A cached function's index and object files: ``module.name-LINE.pyXY[.N].nb?``."""
+    index = next(target.rglob(f"{function}-*.nbi"))
+    return index, sorted(index.parent.glob(index.name[:-len("nbi")] + "*.nbc"))
+
+
+def _sections(blob, elf):
+    """The ELF object at ``elf`` in ``blob``: {name: (offset, size)}, and where its section
+    table starts."""
+    shoff, = struct.unpack_from("<Q", blob, elf + 0x28)
+    shnum, shstrndx = struct.unpack_from("<HH", blob, elf + 0x3C)
+    headers = [struct.unpack_from("<IIQQQQ", blob, elf + shoff + 64 * i) for i in range(shnum)]
+    names = elf + headers[shstrndx][4]
+    sections = {bytes(blob[names + h[0]:blob.index(b"\0", names + h[0])]).decode():
+                (elf + h[4], h[5]) for h in headers}
+    return sections, elf + shoff
+
+
+def _damage(path, how):
+    """Damage a cache file in place as a disk or a crash might, leaving numba's framing
+    (the index, the pickle, the ELF header) intact where the damage is deeper."""
+    blob = bytearray(path.read_bytes())
+    if how == "truncated index":
+        del blob[40:]
+    elif how == "cut object":
+        del blob[len(blob) // 2:]
     else:
-        data = objects[0].read_bytes()
-        objects[0].write_bytes(data[: len(data) // 2])
-    r = _python(RUN, {"NUMBA_CACHE_DIR": str(tmp_path)}, ROOT)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == "['ok']"
-    assert "RuntimeWarning: polarsmc:" in r.stderr and "Traceback" not in r.stderr
-    again = _python(RUN, {"NUMBA_CACHE_DIR": str(tmp_path)}, ROOT)
-    assert again.returncode == 0 and "polarsmc:" not in again.stderr, again.stderr
+        sections, table = _sections(blob, blob.find(b"\x7fELF"))
+        if how == "garbled code":               # an int3 in every byte: SIGTRAP if run
+            offset, size = max((sections[s] for s in (".text", ".ltext")), key=lambda s: s[1])
+            blob[offset:offset + size] = b"\xcc" * size
+        else:                                   # LLVM ERROR: invalid sh_type (abort)
+            blob[table + 64:table + 4 * 64] = b"\x5a" * (3 * 64)
+    path.write_bytes(bytes(blob))
+
+
+def _recovers(code, out, target, damaged):
+    """A run on a damaged cache: it ends well, says so, compiles again
+    (the damaged file is whole again), and the next run says nothing."""
+    before = damaged.read_bytes()
+    env = {"NUMBA_CACHE_DIR": str(target.parent)}
+    r = _python(code, env, ROOT)
+    assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
+    assert r.stdout.strip() == out
+    assert "polarsmc: discarded a damaged compiled-code cache file" in r.stderr, r.stderr
+    assert str(damaged) in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert damaged.read_bytes() != before and _numba_cache.intact(damaged)
+    again = _python(code, env, ROOT)
+    assert again.returncode == 0 and again.stderr == "", again.stderr
+
+
+@pytest.mark.parametrize("damage", ["truncated index", "cut object", "garbled code",
+                                    "garbled section table"])
+def test_a_damaged_cache_file_is_discarded_and_compiled_again(damage, warm_cache, tmp_path):
+    """Before the checksums, garbled code crashed every run (SIGTRAP, 133) and a garbled
+    section table aborted it (LLVM ERROR, 134), and the file was never discarded."""
+    target = _copy(warm_cache, tmp_path)
+    index, objects = _files(target, "kinematics.wrap_angle")
+    damaged = index if damage == "truncated index" else objects[0]
+    _damage(damaged, damage)
+    _recovers(SMALL, SMALL_OUT, target, damaged)
+
+
+def test_the_loop_with_garbled_code_is_compiled_again(warm_cache, tmp_path):
+    target = _copy(warm_cache, tmp_path)
+    index, objects = _files(target, "loop.run_block")
+    _damage(objects[0], "garbled code")
+    _recovers(RUN, "['ok']", target, objects[0])
+
+
+def test_a_damaged_file_replaced_while_it_is_read_is_not_deleted(warm_cache, tmp_path,
+                                                                 monkeypatch):
+    """A damaged file is deleted only if it is still the file that was read: one that
+    another process renamed into place meanwhile is left alone."""
+    target = _copy(warm_cache, tmp_path)
+    _, objects = _files(target, "kinematics.wrap_angle")
+    path, good = objects[0], objects[0].read_bytes()
+    fresh = tmp_path / "fresh"
+    fresh.write_bytes(good)
+
+    def writer_lands(blob):                       # the read saw a damaged file
+        os.replace(fresh, path)
+        return None
+
+    monkeypatch.setattr(_numba_cache, "_payload", writer_lands)
+    with pytest.warns(RuntimeWarning, match="discarded"):
+        assert _numba_cache._read(str(path)) is None
+    assert path.read_bytes() == good
+    monkeypatch.setattr(_numba_cache, "_payload", lambda blob: None)
+    with pytest.warns(RuntimeWarning, match="discarded"):
+        assert _numba_cache._read(str(path)) is None
+    assert not path.exists()                      # the same file: deleted
