@@ -26,18 +26,20 @@ and is numba's own for any file outside this cache).  numba reads a file only af
 checksum matches, so nothing is unpickled that this cache did not write whole, and a
 damaged file (a truncated index, an object whose code or section table is garbled, which
 made LLVM abort the process on every run) is deleted, with one warning, and its function
-compiled again.
+compiled again.  A directory in the way of a file is removed when the file is written.
 
-Location.  The root is, in order: ``$NUMBA_CACHE_DIR`` if the user set it, the package's own
-``__pycache__``, a per-user cache directory, and as a last resort a temporary directory
-(with one warning): a read-only install still runs, it only compiles again in each new
-process.
+Location.  The root is, in order: ``$NUMBA_CACHE_DIR`` if the user set it (a read-only one
+is skipped with one warning), the package's own ``__pycache__``, a per-user cache
+directory, and as a last resort a temporary directory, removed when the process exits (with
+one warning): a read-only install still runs, it only compiles again in each new process.
 
-Warnings are :class:`CacheWarning` (a ``RuntimeWarning``).
+Warnings are :class:`CacheWarning` (a ``RuntimeWarning``), shown on one line,
+``polarsmc: ...``.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import hashlib
 import io
@@ -64,6 +66,22 @@ class CacheWarning(RuntimeWarning):
 
 def _warn(message: str) -> None:
     warnings.warn(f"polarsmc: {message}", CacheWarning, stacklevel=3)
+
+
+def _one_line_warnings() -> None:
+    """Show a :class:`CacheWarning` as its message alone (one line); any other warning as
+    before.  Installed once per process."""
+    previous = warnings.formatwarning
+    if getattr(previous, "polarsmc", False):
+        return
+
+    def formatwarning(message, category, filename, lineno, line=None):
+        if issubclass(category, CacheWarning):
+            return f"{message}\n"
+        return previous(message, category, filename, lineno, line)
+
+    formatwarning.polarsmc = True
+    warnings.formatwarning = formatwarning
 
 
 # -- the key -----------------------------------------------------------------------------
@@ -196,10 +214,15 @@ def cache_root() -> tuple[Path, bool]:
 def configure() -> Path:
     """Cache polarsmc's compiled code in ``<root>/numba-<source hash>``; returns that
     directory.  Call before any of the package's compiled functions is defined."""
+    _one_line_warnings()
     root, persistent = cache_root()
+    user = os.environ.get("NUMBA_CACHE_DIR")
     if not persistent:
+        atexit.register(shutil.rmtree, root, True)
         _warn(f"no writable cache directory (package, $NUMBA_CACHE_DIR, {_user_cache()}); "
               f"compiled code is cached in {root} for this process only")
+    elif user and Path(user) != root:
+        _warn(f"$NUMBA_CACHE_DIR ({user}) is not writable; compiled code is cached in {root}")
     global TARGET
     TARGET = root / f"numba-{source_hash()}"
     if root == PACKAGE / "__pycache__":          # ours alone: drop caches of older sources
@@ -328,5 +351,7 @@ class CheckedFile(caching.IndexDataCacheFile):
         buffer = io.BytesIO()
         yield buffer
         payload = buffer.getvalue()
+        if os.path.isdir(filepath) and not os.path.islink(filepath):
+            shutil.rmtree(filepath, ignore_errors=True)
         with super()._open_for_write(filepath) as f:
             f.write(MAGIC + hashlib.sha256(payload).digest() + payload)

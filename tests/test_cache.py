@@ -6,6 +6,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -37,23 +38,56 @@ def test_cache_directory_is_named_after_the_sources():
     assert polarsmc.CACHE_DIR.name == f"numba-{_numba_cache.source_hash()}"
 
 
-def test_read_only_install_runs_with_one_warning(tmp_path):
-    """No writable place at all: the package's __pycache__ cannot be made (a file is in
-    the way), $HOME and $XDG_CACHE_HOME lead nowhere.  It warns once and still runs."""
+def test_a_cache_warning_is_one_line_and_a_real_warning():
+    msg = _numba_cache.CacheWarning("polarsmc: a message")
+    assert warnings.formatwarning(msg, type(msg), __file__, 1) == "polarsmc: a message\n"
+    other = warnings.formatwarning(UserWarning("x"), UserWarning, __file__, 1)
+    assert "UserWarning: x" in other                          # others are shown as before
+    with pytest.warns(RuntimeWarning, match="^polarsmc: a message$"):
+        warnings.warn(msg)
+
+
+def _site(tmp_path):
+    """A copy of the package whose own __pycache__ cannot be made (a file is in the way)."""
     site = tmp_path / "site"
     shutil.copytree(ROOT / "polarsmc", site / "polarsmc",
                     ignore=shutil.ignore_patterns("__pycache__"))
+    return site
+
+
+def test_read_only_install_runs_with_one_line_and_leaves_no_temporary(tmp_path):
+    """No writable place at all: the package's __pycache__ cannot be made, $HOME and
+    $XDG_CACHE_HOME lead nowhere.  It warns in one line, compiles into a temporary
+    directory, and removes that directory when it exits."""
+    site = _site(tmp_path)
     (site / "polarsmc" / "__pycache__").write_text("not a directory")
-    blocker = tmp_path / "blocker"
+    blocker, tmp = tmp_path / "blocker", tmp_path / "tmp"
     blocker.write_text("")
+    tmp.mkdir()
     env = {"PYTHONPATH": str(site), "HOME": str(blocker), "XDG_CACHE_HOME": str(blocker / "x"),
-           "PYTHONDONTWRITEBYTECODE": "1"}
+           "PYTHONDONTWRITEBYTECODE": "1", "TMPDIR": str(tmp)}
     r = _python("import polarsmc.cli as c; print(c._parser().prog)", env, tmp_path)
     assert r.returncode == 0 and r.stdout.strip() == "polarsmc", r.stderr
-    r = _python(RUN, env, tmp_path)
+    r = _python(SMALL + "; import polarsmc; print(polarsmc.CACHE_DIR.parent.parent, "
+                "len(list(polarsmc.CACHE_DIR.rglob('*.nb?'))))", env, tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == "['ok']"
-    assert r.stderr.count("no writable cache directory") == 1, r.stderr
+    value, where, n_files = r.stdout.split()
+    assert value == SMALL_OUT and Path(where) == tmp and int(n_files) >= 2   # it did cache
+    assert r.stderr.startswith("polarsmc: no writable cache directory"), r.stderr
+    assert r.stderr.count("\n") == 1, r.stderr
+    assert list(tmp.iterdir()) == []                        # removed at exit
+
+
+def test_an_unwritable_numba_cache_dir_is_said_once(tmp_path):
+    site = _site(tmp_path)
+    (tmp_path / "file").write_text("")
+    unwritable = tmp_path / "file" / "cache"                # cannot be made
+    env = {"PYTHONPATH": str(site), "NUMBA_CACHE_DIR": str(unwritable)}
+    r = _python(SMALL + "; import polarsmc; print(polarsmc.CACHE_DIR.parent)", env, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == [SMALL_OUT, str(site / "polarsmc" / "__pycache__")]
+    assert r.stderr.startswith(f"polarsmc: $NUMBA_CACHE_DIR ({unwritable}) is not writable")
+    assert r.stderr.count("\n") == 1, r.stderr
 
 
 @pytest.fixture(scope="module")
@@ -110,15 +144,15 @@ def _damage(path, how):
 
 
 def _recovers(code, out, target, damaged):
-    """A run on a damaged cache: it ends well, says so, compiles again
+    """A run on a damaged cache: it ends well, says so in one line, compiles again
     (the damaged file is whole again), and the next run says nothing."""
     before = damaged.read_bytes()
     env = {"NUMBA_CACHE_DIR": str(target.parent)}
     r = _python(code, env, ROOT)
     assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
     assert r.stdout.strip() == out
-    assert "polarsmc: discarded a damaged compiled-code cache file" in r.stderr, r.stderr
-    assert str(damaged) in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.startswith("polarsmc: discarded a damaged compiled-code cache file")
+    assert r.stderr.count("\n") == 1 and str(damaged) in r.stderr, r.stderr
     assert damaged.read_bytes() != before and _numba_cache.intact(damaged)
     again = _python(code, env, ROOT)
     assert again.returncode == 0 and again.stderr == "", again.stderr
@@ -141,6 +175,21 @@ def test_the_loop_with_garbled_code_is_compiled_again(warm_cache, tmp_path):
     index, objects = _files(target, "loop.run_block")
     _damage(objects[0], "garbled code")
     _recovers(RUN, "['ok']", target, objects[0])
+
+
+def test_a_directory_in_the_cache_is_no_damage(warm_cache, tmp_path):
+    """A directory named like a cache file, in the way of one or not, is never read as a
+    file: no warning, ever; the one in the way is replaced when the file is written."""
+    target = _copy(warm_cache, tmp_path)
+    index, objects = _files(target, "kinematics.wrap_angle")
+    objects[0].unlink()
+    (objects[0] / "inside").mkdir(parents=True)
+    (target / "stray.f-1.py311.1.nbc").mkdir()
+    for _ in range(2):
+        r = _python(SMALL, {"NUMBA_CACHE_DIR": str(tmp_path)}, ROOT)
+        assert r.returncode == 0 and r.stdout.strip() == SMALL_OUT, r.stderr
+        assert r.stderr == ""
+    assert objects[0].is_file() and _numba_cache.intact(objects[0])
 
 
 def test_a_damaged_file_replaced_while_it_is_read_is_not_deleted(warm_cache, tmp_path,
