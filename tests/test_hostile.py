@@ -3,6 +3,7 @@ reliability review, each ending in a clear status and leaving no partial file.""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -183,42 +184,80 @@ def test_a_signal_while_the_cli_starts_gives_its_status_and_one_line(sig, status
     assert err.count("\n") == 1 and word in err and "Traceback" not in err
 
 
-@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-@pytest.mark.parametrize("delay", [1.5, 3.0])
-def test_interrupted_csv_leaves_the_old_file_or_the_whole_new_one(sig, status, delay,
-                                                                  tmp_path):
-    """A 240 s horizon takes about 6 s here (most of it writing 70 MB of CSV), so the
-    signal lands while simulating or while writing; either way the good file survives."""
+#: The command line, saying on stdout when it starts simulating, so that a test can signal
+#: it mid-work rather than after a guessed delay.
+MARKED = [sys.executable, "-c", "\n".join([
+    "import sys, polarsmc.cli as cli",
+    "module = sys.modules['polarsmc.simulate']",
+    "simulate = module.simulate",
+    "def marked(*args, **kwargs):",
+    "    print('simulating', flush=True)",
+    "    return simulate(*args, **kwargs)",
+    "module.simulate = marked",
+    "sys.exit(cli.main())"])]
+
+
+def _interrupt_during(args, sig, phase, where):
+    """Run the command line and, once it is simulating, or writing (a temporary output
+    has appeared in ``where``), signal it; the work must not have ended first."""
+    p = subprocess.Popen(MARKED + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, cwd=ROOT)
+    assert p.stdout.readline() == "simulating\n", p.communicate(timeout=120)
+    while phase == "writing" and not any(q.name.endswith(".tmp") for q in where.iterdir()):
+        assert p.poll() is None, "the work ended before it could be interrupted"
+        time.sleep(0.005)
+    assert p.poll() is None, "the work ended before it could be interrupted"
+    p.send_signal(sig)
+    out, err = p.communicate(timeout=120)
+    return p.returncode, err
+
+
+SIGNALS = [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")]
+
+
+def _interrupted(code, err, status, word):
+    assert code == status, err
+    assert err.startswith(f"polarsmc: {word}; ") and err.count("\n") == 1, err
+
+
+@pytest.mark.parametrize("sig, status, word", SIGNALS)
+@pytest.mark.parametrize("phase", ["simulating", "writing"])
+def test_interrupted_csv_leaves_the_old_file(sig, status, word, phase, tmp_path):
+    """A 240 s horizon takes about 6 s here, most of it writing 70 MB of CSV; the signal
+    comes once the simulation, or the writing, has started, and the old file survives."""
     csv = tmp_path / "x.csv"
     csv.write_text("t,x\n0,1\n")
     good = csv.read_bytes()
-    code, err = _interrupt_after(["run", "--scenario", "all", "--duration", "240", "--csv",
-                                  str(csv)], sig, delay)
-    assert "Traceback" not in err
-    assert code in (0, status), err
-    if code == status:                              # interrupted: the old file is intact
-        assert csv.read_bytes() == good
-        assert err.strip().startswith("polarsmc: ") and err.count("\n") == 1
-    else:                                           # finished first: the whole new file
-        import pandas as pd
-
-        assert len(pd.read_csv(csv, usecols=["t"])) == 6 * 24001
+    code, err = _interrupt_during(["run", "--scenario", "all", "--duration", "240", "--csv",
+                                   str(csv)], sig, phase, tmp_path)
+    _interrupted(code, err, status, word)
+    assert csv.read_bytes() == good
     assert [p.name for p in tmp_path.iterdir()] == ["x.csv"]        # no temporary left
 
 
-@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-@pytest.mark.parametrize("delay", [2.0, 5.0])
-def test_interrupted_reproduce_is_all_or_nothing(sig, status, delay, tmp_path):
-    out = tmp_path / "out"
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    """An output directory of ``polarsmc reproduce --seed 0``."""
+    out = tmp_path_factory.mktemp("reproduced") / "out"
     first = _subprocess(["reproduce", "--out", str(out), "--seed", "0"])
     assert first.returncode == 0, first.stderr
+    return out
+
+
+@pytest.mark.parametrize("sig, status, word", SIGNALS)
+@pytest.mark.parametrize("phase", ["simulating", "writing"])
+def test_interrupted_reproduce_leaves_the_old_output(sig, status, word, phase, reproduced,
+                                                     tmp_path):
+    """The signal comes once the simulation, or the writing of figures and tables, has
+    started: the previous output stays, whole, and no temporary directory is left."""
+    out = tmp_path / "out"
+    shutil.copytree(reproduced, out)
     manifest0 = (out / "manifest.json").read_text()
-    code, err = _interrupt_after(["reproduce", "--out", str(out), "--seed", "5"], sig, delay)
-    assert "Traceback" not in err and code in (0, status), err
-    manifest = json.loads((out / "manifest.json").read_text())
-    assert manifest["seed"] == (0 if code == status else 5)
-    if code == status:
-        assert (out / "manifest.json").read_text() == manifest0
+    code, err = _interrupt_during(["reproduce", "--out", str(out), "--seed", "5"], sig,
+                                  phase, tmp_path)
+    _interrupted(code, err, status, word)
+    assert (out / "manifest.json").read_text() == manifest0
+    manifest = json.loads(manifest0)
     from polarsmc.files import sha256
 
     names = sorted(p.name for p in out.iterdir())
