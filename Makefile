@@ -34,12 +34,12 @@ book: venv
 pdf: venv
 	$(BIN)/python book/_ext/pdf.py
 
-# Serial by default.  XDIST="-n 2 --dist loadfile" shares the suite out over both cores a
-# file at a time (an executed notebook is one file, so nbval keeps its cells in order in
-# one kernel), but a notebook's import can then find a compiled-code cache file while
-# another worker's test updates it, and warn into the cell (seen twice in CI dry runs;
-# the cause is not pinned down), so it is not the default.
-XDIST ?=
+# On both cores, a file at a time (an executed notebook is one file, so nbval keeps its
+# cells in order in one kernel); XDIST= runs it serially.  The warning a notebook's import
+# once printed under two workers came from the tests' own cached functions, compiled into
+# polarsmc's cache and then checked by unpickling them; that cache now holds and reads
+# only polarsmc's functions, each file checked by its SHA-256 (polarsmc/_numba_cache.py).
+XDIST ?= -n 2 --dist loadfile
 test: book
 	$(BIN)/python -m pytest $(XDIST)
 
