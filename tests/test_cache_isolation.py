@@ -44,7 +44,8 @@ def test_other_functions_cache_where_numba_puts_them():
     assert not Path(_foreign._cache.cache_path).is_relative_to(polarsmc.CACHE_DIR)
     if not os.environ.get("NUMBA_CACHE_DIR"):                 # numba's own choice
         assert Path(_foreign._cache.cache_path) == Path(__file__).parent / "__pycache__"
-    assert Path(wrap_angle._cache.cache_path) == polarsmc.CACHE_DIR
+    # ours, in the subfolder of its subpackage
+    assert Path(wrap_angle._cache.cache_path) == polarsmc.CACHE_DIR / "model"
 
 
 def _python(code, tmp_path, *path):

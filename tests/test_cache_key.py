@@ -107,7 +107,9 @@ def test_the_textual_scan_finds_what_the_parser_finds():
             covered.add(q)
             todo.append(q)
     assert compiled_sources() == sorted(covered)
-    names = {p.name for p in covered}
-    assert {"sampled.py", "continuous.py", "registry.py", "layout.py", "enums.py",
-            "numba_cache.py"} <= names
-    assert not names & {"plotting.py", "cli.py", "files.py", "animation.py", "__init__.py"}
+    names = {p.relative_to(PACKAGE).as_posix() for p in covered}
+    assert {"sim/sampled.py", "sim/continuous.py", "sim/registry.py", "sim/layout.py",
+            "base/enums.py", "base/numba_cache.py", "laws/sliding.py"} <= names
+    assert not names & {"outputs/plotting.py", "outputs/cli.py", "outputs/files.py",
+                        "outputs/animation.py", "__init__.py", "sim/simulate.py",
+                        "studies/experiments.py"}
