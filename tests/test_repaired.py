@@ -15,6 +15,7 @@ from polarsmc.base.enums import Mode
 from polarsmc.studies.experiments import determinant_along, random_postures
 from polarsmc.sim.packing import kernel_options, law_gains
 from polarsmc.sim.params import REPAIRED_K0_MAX
+from polarsmc.studies.reaching import reaching_table
 from polarsmc.studies.repair import domination_determinant, reaching_residual
 
 #: the repaired law with the surfaces' |s_theta| (no smoothing)
@@ -150,26 +151,17 @@ def test_along_runs_ds_dt_is_the_reaching_law_with_the_amplified_disturbance(kin
 def _assert_reaching_law(options, kind, *, bound_negative):
     """Along Scenarios 1 and 4 (continuous, 3 s, f of ``kind`` at the bound 0.5): ds/dt
     matches the reaching law outside the layer, V decreases, within the proof's bound."""
-    d = Disturbance(kind=kind, bound=0.5, sample_period=0.01)
-    r = simulate([scenario(1), scenario(4)], options=options, disturbance=d,
-                 record_interval=1e-3, duration=3.0)
-    assert r.status == ["ok", "ok"]
-    for i in range(2):
-        res = reaching_residual(r, i)
-        assert len(res) > 400
-        rate = res[["rate1", "rate2"]].to_numpy()
-        err = np.abs(res[["ds1", "ds2"]].to_numpy() - rate) / (1.0 + np.abs(rate))
-        assert err.max() < 1e-3, (i, err.max())
-        assert (res["dV"] < 0).all()
+    for row in reaching_table(options, [kind]).to_dict("records"):
+        assert row["status"] == "ok"
+        assert row["instants"] > 400
+        assert row["error"] < 1e-3, row
+        assert row["V falls"]
         if bound_negative:
-            assert (res["bound_dV"] < 0).all()
-        assert (res["dV"] <= res["bound_dV"] + 1e-3 * (1 + res["bound_dV"].abs())).all()
+            assert row["bound negative"]
+        assert row["within bound"]
         if kind != "none":
             # the foil: the disturbance without A's amplification misses
-            foil = reaching_residual(r, i, amplify=False)
-            frate = foil[["rate1", "rate2"]].to_numpy()
-            ferr = np.abs(foil[["ds1", "ds2"]].to_numpy() - frate) / (1.0 + np.abs(frate))
-            assert ferr.max() > 0.05
+            assert row["error without A"] > 0.05
 
 
 # ------------------------------------------------------------------ sympy

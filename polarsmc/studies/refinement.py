@@ -1,0 +1,221 @@
+"""Do a region map's outcomes survive refinement?  Run the same grid for several laws
+and systems, re-run a random sample of its cells with a finer integrator, and re-run
+the slow cells with a longer horizon.
+
+* :func:`region_maps` and :func:`verdict_table`: many maps and their verdicts in one
+  table;
+* :func:`refinement_cells`, :func:`refine_map`: the sample, and the share of its cells
+  whose outcome is unchanged when refined;
+* :func:`refine_maps`: the same for many maps at once;
+* :func:`moved_cells`: which cells a refinement moved, and from what to what;
+* :func:`longer_horizon`: whether the runs "not settled" at the map's horizon converge
+  when given ``factor`` times as long.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..sim.params import Disturbance
+from ..sim.simulate import simulate
+from .experiments import CONVERGED, Tolerance
+from .regions import MAPS, map_cases, map_verdict, region_map
+
+__all__ = ["region_maps", "verdict_table", "refinement_cells", "refine_map",
+           "refine_maps", "moved_cells", "longer_horizon"]
+
+
+def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None = None):
+    """Every map of ``maps`` for every variant.
+
+    Parameters
+    ----------
+    variants : dict
+        Keys (tuples) name the variants, values are their
+        :class:`~polarsmc.sim.params.Options`.
+    n : int
+        Grid points per side.
+    maps : iterable of str
+        Keys of :data:`~polarsmc.studies.regions.MAPS`.
+    known : dict, optional
+        Tables already computed, keyed like the result; they are kept, not re-run.
+
+    Returns
+    -------
+    dict
+        ``(map, *key)`` to the map's table (:func:`~polarsmc.studies.regions.region_map`).
+    """
+    tables = dict(known or {})
+    for m in maps:
+        for key, options in variants.items():
+            if (m, *key) not in tables:
+                tables[(m, *key)] = region_map(m, n=n, options=options)
+    return tables
+
+
+def verdict_table(tables: dict, names):
+    """The verdicts of many maps (:func:`~polarsmc.studies.regions.map_verdict`), one row
+    per map.
+
+    Parameters
+    ----------
+    tables : dict
+        Tuple keys to map tables.
+    names : list of str
+        The names of the keys' parts, the levels of the result's index.
+
+    Returns
+    -------
+    DataFrame
+    """
+    import pandas as pd
+
+    out = pd.DataFrame({k: map_verdict(t) for k, t in tables.items()}).T
+    out.index.names = list(names)
+    return out
+
+
+def refinement_cells(size: int, k: int = 200, seed: int = 1) -> np.ndarray:
+    """``k`` distinct cells of a map of ``size`` cells, drawn with ``seed``.
+
+    Parameters
+    ----------
+    size : int
+        The map's number of cells.
+    k : int
+        How many.
+    seed : int
+        Seed of :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    ndarray of int
+
+    Examples
+    --------
+    >>> c = refinement_cells(64, 10)
+    >>> len(set(c)), bool((c < 64).all())
+    (10, True)
+    """
+    return np.random.default_rng(seed).choice(size, k, replace=False)
+
+
+def refine_map(table, name: str, options, *, n: int, cells):
+    """Re-run ``cells`` of map ``name`` with ``options`` (a finer integrator) and compare
+    their outcomes with ``table``'s.
+
+    Parameters
+    ----------
+    table : DataFrame
+        The map as first run (:func:`~polarsmc.studies.regions.region_map`).
+    name : str
+        Its key in :data:`~polarsmc.studies.regions.MAPS`.
+    options : Options
+        The refined system.
+    n : int
+        The map's grid points per side.
+    cells : array_like of int
+        The cells to re-run (:func:`refinement_cells`).
+
+    Returns
+    -------
+    refined : DataFrame
+        The re-run cells' table.
+    unchanged : float
+        The share of them whose ``kind`` is the same as in ``table``.
+    """
+    refined = region_map(name, n=n, cells=cells, options=options)
+    before = table.loc[cells, "kind"].to_numpy()
+    return refined, float(np.mean(refined["kind"].to_numpy() == before))
+
+
+def refine_maps(tables: dict, finer: dict, *, n: int, cells):
+    """:func:`refine_map` for every map of ``tables`` whose variant ``finer`` names.
+
+    Parameters
+    ----------
+    tables : dict
+        ``(map, *key)`` to map tables (:func:`region_maps`).
+    finer : dict
+        ``key`` to the refined :class:`~polarsmc.sim.params.Options` of that variant;
+        maps of other variants are left alone.
+    n : int
+        The maps' grid points per side.
+    cells : array_like of int
+        The cells to re-run.
+
+    Returns
+    -------
+    refined : dict
+        ``(map, *key)`` to the re-run cells' tables.
+    unchanged : dict
+        ``(map, *key)`` to the share of unchanged outcomes.
+    """
+    refined, unchanged = {}, {}
+    for (m, *key), table in tables.items():
+        if tuple(key) in finer:
+            refined[(m, *key)], unchanged[(m, *key)] = refine_map(
+                table, m, finer[tuple(key)], n=n, cells=cells)
+    return refined, unchanged
+
+
+def moved_cells(table, refined):
+    """The cells whose outcome a refinement changed.
+
+    Parameters
+    ----------
+    table : DataFrame
+        The map as first run.
+    refined : DataFrame
+        Some of its cells re-run (:func:`refine_map`).
+
+    Returns
+    -------
+    DataFrame
+        One row per moved cell: ``theta_e0`` (the start's heading error), ``before`` and
+        ``after`` (the kinds) and ``t_end`` (when the refined run ended).
+    """
+    import pandas as pd
+
+    coarse = table.loc[refined.index]
+    moved = refined["kind"].to_numpy() != coarse["kind"].to_numpy()
+    return pd.DataFrame({"theta_e0": coarse["theta_e0"].to_numpy()[moved],
+                         "before": coarse["kind"].to_numpy()[moved],
+                         "after": refined["kind"].to_numpy()[moved],
+                         "t_end": refined["t_end"].to_numpy()[moved]},
+                        index=refined.index[moved])
+
+
+def longer_horizon(table, name: str, options, *, n: int, factor: float = 4.0,
+                   tolerance: Tolerance = CONVERGED) -> dict:
+    """Re-run a map's runs that were "not settled" at its horizon, ``factor`` times as
+    long, and count those that converge.
+
+    Parameters
+    ----------
+    table : DataFrame
+        The map (:func:`~polarsmc.studies.regions.region_map`, default headings).
+    name : str
+        Its key in :data:`~polarsmc.studies.regions.MAPS`.
+    options : Options
+        The system it was run with.
+    n : int
+        Its grid points per side.
+    factor : float
+        How much longer.
+    tolerance : Tolerance
+        What counts as converged.
+
+    Returns
+    -------
+    dict
+        ``not settled at <T> s`` (how many runs, ``T`` the map's horizon) and
+        ``converged by <factor T> s`` (how many of them converge then).
+    """
+    spec, cases, _ = map_cases(name, n)
+    idx = table.index[table["kind"] == "not settled"]
+    r = simulate([cases[j] for j in idx], options=options,
+                 disturbance=Disturbance(kind="none"), record_interval=None,
+                 duration=factor * spec.duration).summary()
+    return {f"not settled at {spec.duration:g} s": len(idx),
+            f"converged by {factor * spec.duration:g} s": int(tolerance.met(r).sum())}

@@ -1,0 +1,78 @@
+"""The reaching check as one function: it passes the repaired law, whose closed loop is
+the reaching law (26), and fails the paper's law read kinematically."""
+
+import numpy as np
+import pytest
+
+from polarsmc import Gains, Options
+from polarsmc.studies.reaching import reaching_escape, reaching_summary, reaching_table
+from polarsmc.studies.repair import reaching_residual
+
+CONT = dict(system="continuous")
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return {name: reaching_table(Options(**kw, **CONT), ["constant"], runs=(1,),
+                                 law=name)
+            for name, kw in (("repaired", dict(controller="repaired")),
+                             ("kinematic", dict(derivative="kinematic")))}
+
+
+def test_the_repaired_law_meets_the_reaching_law_and_the_foil_without_a_misses(tables):
+    t = tables["repaired"]
+    assert list(t[["law", "f", "scenario", "status"]].iloc[0]) == \
+        ["repaired", "constant", 1, "ok"]
+    assert t["instants"].iloc[0] > 400
+    assert t["error"].iloc[0] < 1e-3
+    assert t["error without A"].iloc[0] > 0.05
+    assert t["V rises"].iloc[0] == 0 and t["V falls"].iloc[0]
+    assert t["within bound"].iloc[0] and t["bound negative"].iloc[0]
+
+
+def test_the_check_fails_the_paper_law_read_kinematically(tables):
+    # the foil of the verdict: a law whose closed loop is not (26)
+    t = tables["kinematic"]
+    assert t["error"].iloc[0] > 1.0
+    assert t["V rises"].iloc[0] > 0.1 and not t["V falls"].iloc[0]
+
+
+def test_the_summary_counts_the_residuals_instants():
+    from polarsmc import scenario, simulate, Disturbance
+
+    r = simulate(scenario(1), options=Options(controller="repaired", **CONT),
+                 disturbance=Disturbance(kind="none"), record_interval=1e-3, duration=0.5)
+    s, res = reaching_summary(r, 0), reaching_residual(r, 0)
+    assert s["instants"] == len(res) > 0
+    assert s["V rises"] == (res["dV"] > 0).mean()
+    assert "law" not in reaching_table(r.options, ["none"], runs=(1,), duration=0.2)
+
+
+class _Stopped:
+    """A recorded run that stops (NaN) after four instants, as a SimResult would show."""
+
+    def __init__(self):
+        self.time = np.arange(6) * 0.1
+        self.gains = [Gains()]
+        nan = np.nan
+        self._data = {"s1": np.array([[3.0, 2.0, 1.0, 0.5, nan, nan]]),
+                      "s2": np.array([[4.0, 2.0, 1.0, 0.5, nan, nan]]),
+                      "omega": np.array([[0.0, -7.0, 50.0, -80.0, nan, 9e9]])}
+
+    def __getitem__(self, name):
+        return self._data[name]
+
+    def summary(self):
+        return {"min_det": np.array([0.3])}
+
+
+def test_the_escape_is_read_up_to_the_last_finite_instant():
+    e = reaching_escape(_Stopped(), q=2.0)
+    assert e["t_end"] == pytest.approx(0.3)
+    assert e["s0"] == 5.0 and e["s_end"] == pytest.approx(np.hypot(0.5, 0.5))
+    assert e["s_min"] == e["s_end"]
+    assert e["predicted"] == pytest.approx(5.0 * np.exp(-0.6))
+    assert e["omega_max"] == 80.0            # not the 9e9 after the stop
+    assert e["min_det"] == 0.3
+    assert reaching_escape(_Stopped())["predicted"] == \
+        pytest.approx(5.0 * np.exp(-Gains().q1 * 0.3))
