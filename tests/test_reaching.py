@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from polarsmc import Gains, Options
-from polarsmc.studies.reaching import reaching_escape, reaching_summary, reaching_table
+from polarsmc.studies.reaching import (layer_return, lyapunov_rise_table, reaching_escape,
+                                       reaching_summary, reaching_table, reaching_until_flip)
 from polarsmc.studies.repair import reaching_residual
 
 CONT = dict(system="continuous")
@@ -76,3 +77,58 @@ def test_the_escape_is_read_up_to_the_last_finite_instant():
     assert e["min_det"] == 0.3
     assert reaching_escape(_Stopped())["predicted"] == \
         pytest.approx(5.0 * np.exp(-Gains().q1 * 0.3))
+
+
+class _Recorded:
+    """A recorded run built from given signals."""
+
+    def __init__(self, t, **signals):
+        self.time = np.asarray(t, float)
+        self.gains = [Gains()]
+        self._data = {k: np.asarray(v, float)[None, :] for k, v in signals.items()}
+
+    def __getitem__(self, name):
+        return self._data[name]
+
+
+def test_reaching_until_flip_checks_the_bound_before_the_first_sign_change():
+    # paper's gains: q1 = q2 = 10, eta = (0.5, 0.5); with s1 = s2 = exp(-k t), V = s^2,
+    # dV/dt = -2k s^2 against the bound -20 s^2 - s: met for k = 20 while s > 0.05,
+    # missed by s for k = 10 (the foil)
+    assert (Gains().q1, Gains().q2, Gains().eta) == (10.0, 10.0, (0.5, 0.5))
+    t = np.linspace(0.0, 2.0, 2001)
+    rho = np.where(t < 1.0, 1.0, -1.0)          # rho_e changes sign at t = 1
+    out = {}
+    for k in (20.0, 10.0):
+        s = np.where(t < 1.0, np.exp(-k * t), 3.0)
+        run = _Recorded(t, s1=s, s2=s, rho_e=rho, phi_e=np.ones_like(t))
+        out[k] = reaching_until_flip(run)
+    assert out[20.0]["share"] == 1.0 and out[10.0]["share"] == 0.0
+    assert out[20.0]["t_flip"] == pytest.approx(1.0, abs=1e-3)
+    assert out[20.0]["jump"] == pytest.approx(3 * np.sqrt(2))
+    assert out[20.0]["t_reach"] == pytest.approx(np.log(np.sqrt(2) / 0.01) / 20.0, abs=1e-3)
+
+
+def test_layer_return_finds_the_entry_and_the_largest_exit():
+    t = np.arange(6.0)
+    run = _Recorded(t, s1=[1.0, 0.5, 0.03, 0.2, 0.7, 0.01], s2=np.zeros(6))
+    out = layer_return(run, layer=0.05)
+    assert (out["index"], out["t_reach"], out["back_up"], out["t_back"]) == \
+        (2, 2.0, 0.7, 4.0)
+
+
+def test_lyapunov_rise_table_separates_the_exact_reading_from_the_kinematic():
+    from polarsmc import Disturbance, scenario, simulate
+    from polarsmc.studies.experiments import lyapunov_rises
+
+    quiet = Disturbance(kind="none")
+    configs = {"exact": (Options(derivative="exact", **CONT), quiet),
+               "kinematic": (Options(**CONT), quiet)}
+    shares, status = lyapunov_rise_table(configs, numbers=[1])
+    assert list(shares.index) == ["Scenario 1"] and list(shares.columns) == list(configs)
+    assert list(status["kinematic"]) == ["ok"]
+    assert shares.loc["Scenario 1", "exact"] < 1e-3            # (28) by construction
+    assert shares.loc["Scenario 1", "kinematic"] > 1e-3        # the reading that is not
+    r = simulate(scenario(1), options=Options(**CONT), disturbance=quiet,
+                 record_interval=1e-3)
+    assert shares.loc["Scenario 1", "kinematic"] == lyapunov_rises(r, outside=0.05)["share"]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from polarsmc import Options
-from polarsmc.studies.refinement import (longer_horizon, moved_cells, refine_map,
+from polarsmc.studies.refinement import (longer_horizon, map_sweep, moved_cells, refine_map,
                                          refine_maps, refinement_cells, region_maps,
                                          verdict_table)
 from polarsmc.studies.regions import map_verdict, region_map
@@ -60,3 +60,12 @@ def test_a_longer_horizon_counts_the_late_convergers(line):
     # the foil: a horizon too short to converge in
     short = longer_horizon(table, "line", Options(), n=2, factor=0.01)
     assert short["converged by 0.1 s"] == 0
+
+
+def test_a_map_sweep_gives_each_variants_verdict(line):
+    v = map_sweep("line", {"1 ms": Options(), "tight bound": Options(diverge_bound=1.0)},
+                  n=2)
+    assert list(v.index) == ["1 ms", "tight bound"]
+    assert v.loc["1 ms", "converged"] == map_verdict(line)["converged"]
+    # the variant is used: with inputs beyond 1 counted as divergence, runs diverge
+    assert v.loc["tight bound", "diverged"] > v.loc["1 ms", "diverged"]

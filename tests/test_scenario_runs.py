@@ -30,3 +30,9 @@ def test_disturbance_verdicts_show_the_fixed_point_losing_to_a_constant_force():
     assert list(t.columns) == ["Scenario 1", "Scenario 2"]
     assert list(t["Scenario 1"]) == ["ok (yes)", "ok (yes)"]
     assert list(t["Scenario 2"]) == ["ok (yes)", "ok (no)"]
+
+
+def test_six_scenarios_can_be_indexed_by_label():
+    t = six_scenarios({"x": Options()}, numbers=[2, 3], index="label")
+    assert list(t.index) == [("x", "Scenario 2"), ("x", "Scenario 3")]
+    assert list(t["scenario"]) == [2, 3]

@@ -19,7 +19,8 @@ from ..sim.params import Disturbance
 from ..sim.simulate import simulate
 from .repair import reaching_residual
 
-__all__ = ["reaching_summary", "reaching_table", "reaching_escape"]
+__all__ = ["reaching_summary", "reaching_table", "reaching_escape", "lyapunov_rise_table",
+           "reaching_until_flip", "layer_return"]
 
 
 def _relative_error(res) -> float:
@@ -142,3 +143,119 @@ def reaching_escape(result, run: int = 0, q: float | None = None) -> dict:
             "predicted": float(s_abs[live][0] * np.exp(-q * t_live[-1])),
             "omega_max": float(om[live].max()),
             "min_det": float(result.summary()["min_det"][run])}
+
+
+def lyapunov_rise_table(configs: dict, *, outside: float = 0.05, numbers=range(1, 7),
+                        record_interval: float = 1e-3):
+    """The share of time ``V`` rises along each scenario, for each configuration
+    (:func:`~polarsmc.studies.experiments.lyapunov_rises`).
+
+    Parameters
+    ----------
+    configs : dict
+        Names to ``(options, disturbance)``.
+    outside : float
+        Count only instants with ``max |s_i| > outside``.
+    numbers : iterable of int
+        Which scenarios.
+    record_interval : float
+        Recording interval (s).
+
+    Returns
+    -------
+    shares : DataFrame
+        One column per configuration, one row per scenario (``"Scenario i"``).
+    statuses : DataFrame
+        The runs' statuses, likewise.
+    """
+    import pandas as pd
+
+    from ..model.scenarios import scenarios
+    from .experiments import lyapunov_rises
+
+    numbers = list(numbers)
+    shares, statuses = {}, {}
+    for name, (options, disturbance) in configs.items():
+        res = simulate(scenarios(numbers), options=options, disturbance=disturbance,
+                       record_interval=record_interval)
+        shares[name] = [lyapunov_rises(res, i, outside=outside)["share"]
+                        for i in range(len(numbers))]
+        statuses[name] = res.status
+    index = [f"Scenario {n}" for n in numbers]
+    return pd.DataFrame(shares, index=index), pd.DataFrame(statuses, index=index)
+
+
+def reaching_until_flip(result, run: int = 0, gains=None, *, outside: float = 0.05,
+                        reached: float = 0.01, guard: float = 0.01,
+                        rtol: float = 1e-2) -> dict:
+    """(28), ``dV/dt <= -q1 s1^2 - q2 s2^2 - eta1 |s1| - eta2 |s2|``, along a recorded
+    run, up to the first sign change of ``rho_e`` or ``phi_e`` (where the law with
+    ``sgn`` switches its surface's sign pattern).
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded run.
+    run : int
+        Which run.
+    gains : Gains, optional
+        Default: the run's.
+    outside : float
+        Use only instants where both ``|s_i| > outside``.
+    reached : float
+        ``|s|`` below which ``s`` counts as reached.
+    guard : float
+        Stop this long (s) before the first sign change.
+    rtol : float
+        The bound's tolerance, relative to ``1 + |bound|`` (``dV/dt`` is a gradient of
+        the recorded ``V``).
+
+    Returns
+    -------
+    dict
+        ``share`` of the instants used where the bound holds, ``t_flip`` (the first sign
+        change), ``t_reach`` (the first instant with ``|s| < reached``) and ``jump`` (the
+        largest ``|s|`` after ``t_flip``).
+    """
+    g = result.gains[run] if gains is None else gains
+    t = result.time
+    s1, s2 = result["s1"][run], result["s2"][run]
+    V = 0.5 * (s1**2 + s2**2)
+    dV = np.gradient(V, t)
+    bound = (-(g.q1 * s1**2 + g.q2 * s2**2)
+             - g.eta[0] * np.abs(s1) - g.eta[1] * np.abs(s2))
+    signs = np.sign(np.stack([result["rho_e"][run], result["phi_e"][run]]))
+    flips = np.any(signs[:, 1:] != signs[:, :-1], axis=0)
+    t_flip = t[1:][flips][0]
+    away = (np.abs(s1) > outside) & (np.abs(s2) > outside)
+    before = (t < t_flip - guard) & away
+    margin = rtol * (1 + np.abs(bound[before]))
+    return {"share": float(np.mean(dV[before] <= bound[before] + margin)),
+            "t_flip": float(t_flip),
+            "t_reach": float(t[np.argmax(np.hypot(s1, s2) < reached)]),
+            "jump": float(np.hypot(s1, s2)[t > t_flip].max())}
+
+
+def layer_return(result, run: int = 0, layer: float = 0.05) -> dict:
+    """When ``|s|`` first enters ``|s| < layer``, and how far it comes back out.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded run.
+    run : int
+        Which run.
+    layer : float
+        The radius.
+
+    Returns
+    -------
+    dict
+        ``index`` and ``t_reach`` of the first instant inside (index 0 if never),
+        ``back_up`` (the largest ``|s|`` from then on) and ``t_back`` (when).
+    """
+    s_abs = np.hypot(result["s1"][run], result["s2"][run])
+    reach = int(np.argmax(s_abs < layer))
+    return {"index": reach, "t_reach": float(result.time[reach]),
+            "back_up": float(s_abs[reach:].max()),
+            "t_back": float(result.time[reach + np.argmax(s_abs[reach:])])}

@@ -8,6 +8,8 @@ the slow cells with a longer horizon.
   whose outcome is unchanged when refined;
 * :func:`refine_maps`: the same for many maps at once;
 * :func:`moved_cells`: which cells a refinement moved, and from what to what;
+* :func:`map_sweep`: one map under several systems (periods, tolerances, bounds), to
+  see where its verdict settles;
 * :func:`longer_horizon`: whether the runs "not settled" at the map's horizon converge
   when given ``factor`` times as long.
 """
@@ -22,7 +24,7 @@ from .experiments import CONVERGED, Tolerance
 from .regions import MAPS, map_cases, map_verdict, region_map
 
 __all__ = ["region_maps", "verdict_table", "refinement_cells", "refine_map",
-           "refine_maps", "moved_cells", "longer_horizon"]
+           "refine_maps", "moved_cells", "longer_horizon", "map_sweep"]
 
 
 def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None = None):
@@ -219,3 +221,35 @@ def longer_horizon(table, name: str, options, *, n: int, factor: float = 4.0,
                  duration=factor * spec.duration).summary()
     return {f"not settled at {spec.duration:g} s": len(idx),
             f"converged by {factor * spec.duration:g} s": int(tolerance.met(r).sum())}
+
+
+def map_sweep(name: str, variants: dict, *, n: int):
+    """Map ``name`` under each variant of the system, and its verdicts.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`~polarsmc.studies.regions.MAPS`.
+    variants : dict
+        Names of variants (e.g. ``"T = 1 ms"``) to their
+        :class:`~polarsmc.sim.params.Options`.
+    n : int
+        Grid points per side.
+
+    Returns
+    -------
+    DataFrame
+        One row of :func:`~polarsmc.studies.regions.map_verdict` per variant, indexed by
+        its name.
+
+    Examples
+    --------
+    >>> from polarsmc import Options
+    >>> v = map_sweep("line", {"1 ms": Options(), "2 ms": Options(dt=2e-3)}, n=2)
+    >>> list(v.index), int(v.loc["1 ms", "runs"])
+    (['1 ms', '2 ms'], 16)
+    """
+    import pandas as pd
+
+    return pd.DataFrame({k: map_verdict(region_map(name, n=n, options=options))
+                         for k, options in variants.items()}).T

@@ -19,7 +19,8 @@ __all__ = ["six_scenarios", "disturbance_verdicts"]
 
 
 def six_scenarios(variants: dict, *, names=("variant",), disturbance: Disturbance | None = None,
-                  tolerance: Tolerance = CONVERGED, numbers=range(1, 7)):
+                  tolerance: Tolerance = CONVERGED, numbers=range(1, 7),
+                  index: str = "scenario"):
     """Run the scenarios ``numbers`` for each variant and stack their summaries.
 
     Parameters
@@ -35,12 +36,15 @@ def six_scenarios(variants: dict, *, names=("variant",), disturbance: Disturbanc
         What counts as converged.
     numbers : iterable of int
         Which scenarios.
+    index : str
+        The last level of the index: ``"scenario"`` (the scenario's number) or
+        ``"label"`` (``"Scenario i"``).
 
     Returns
     -------
     DataFrame
         The summary columns of :meth:`~polarsmc.sim.result.SimResult.summary` and
-        ``converged``, indexed by ``names`` and ``scenario`` (the scenario's number).
+        ``converged``, indexed by ``names`` and ``index``.
 
     Examples
     --------
@@ -62,7 +66,9 @@ def six_scenarios(variants: dict, *, names=("variant",), disturbance: Disturbanc
             s[name] = value
         s["scenario"] = numbers
         parts.append(s)
-    return pd.concat(parts).set_index([*names, "scenario"])
+    if index not in ("scenario", "label"):
+        raise ValueError(f"index must be 'scenario' or 'label', got {index!r}")
+    return pd.concat(parts).set_index([*names, index])
 
 
 def disturbance_verdicts(laws: dict, kinds, *, bound: float = 0.5,
