@@ -7,7 +7,7 @@ import inspect
 import pytest
 from numpydoc.docscrape import NumpyDocString
 
-MODULES = ["ablation", "near_origin", "reaching", "refinement", "scenario5",
+MODULES = ["ablation", "near_origin", "reaching", "refinement", "scenario5", "tracking",
            "scenario_runs", "sensitivity_runs", "statements"]
 PUBLIC = [(m, n) for m in MODULES
           for n in importlib.import_module(f"polarsmc.studies.{m}").__all__]
