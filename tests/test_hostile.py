@@ -133,9 +133,16 @@ def test_reproduce_refuses_unsafe_outputs(out, tmp_path, capsys, monkeypatch):
     assert sorted(p.name for p in tmp_path.rglob("*")) == before
 
 
-def test_non_finite_metrics_in_text_output(capsys):
-    code, out, err = _cli(["run", "--vr", "1", "--wr", "0", "--reference", "5,0,0",
-                           "--robot=1e200,0,0", "--duration", "1"], capsys)
+def test_non_finite_metrics_in_text_output(capsys, monkeypatch):
+    """A robot 1e200 m away is refused before running (issue 22: beyond the divergence
+    bound); let it through to see the text output of the non-finite metrics."""
+    args = ["run", "--vr", "1", "--wr", "0", "--reference", "5,0,0", "--robot=1e200,0,0",
+            "--duration", "1"]
+    _one_line_error(*_cli(args, capsys))
+    import polarsmc.outputs.cli as cli
+
+    monkeypatch.setattr(cli, "_within_bound", lambda cases, options: None)
+    code, out, err = _cli(args, capsys)
     assert code == 0, err
     assert "status=diverged" in out and "nan" in out
 

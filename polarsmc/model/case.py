@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..base.validation import ParameterError, check_finite, check_positive
 from .reference import Posture, Reference
@@ -21,8 +24,9 @@ class Case:
     robot : Posture
         The robot's initial posture ``(rho_c, phi_c, theta_c)``.  At ``rho_c = 0`` the polar
         angle is undefined; the given ``phi_c`` is then taken as its initial value.
-    velocity : tuple of float
-        Initial ``(v_c, omega_c)``; the paper does not give them, we start at rest.
+    velocity : sequence of float
+        Initial ``(v_c, omega_c)``, a sequence (or 1-D array) of two finite numbers (not
+        a mapping, set or string); the paper does not give them, we start at rest.
     duration : float
         Horizon (s) used when :func:`~polarsmc.sim.simulate.simulate` is not given one.
     label : str
@@ -47,12 +51,13 @@ class Case:
             raise ParameterError("case reference must be a Reference")
         if not isinstance(self.robot, Posture):
             raise ParameterError("case robot must be a Posture")
-        try:
-            vel = tuple(check_finite("initial velocity", x) for x in self.velocity)
-        except TypeError:
-            raise ParameterError("initial velocity must be a pair (v_c, omega_c)") from None
-        if len(vel) != 2:
-            raise ParameterError("initial velocity must be a pair (v_c, omega_c)")
+        raw = self.velocity
+        ordered = (isinstance(raw, np.ndarray) and raw.ndim == 1
+                   or isinstance(raw, Sequence) and not isinstance(raw, (str, bytes)))
+        if not ordered or len(raw) != 2:
+            raise ParameterError("initial velocity must be a sequence of two numbers "
+                                 f"(v_c, omega_c), got {type(raw).__name__} {raw!r:.60}")
+        vel = tuple(check_finite("initial velocity", x) for x in raw)
         if not isinstance(self.label, str):
             raise ParameterError("case label must be a str")
         object.__setattr__(self, "velocity", vel)

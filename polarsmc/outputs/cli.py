@@ -87,12 +87,57 @@ def _count(text: str):
 
 
 def _join_negative_triples(argv):
-    """``--reference -5,0,1`` would read -5,0,1 as a flag: join it to its option."""
+    """``--vr -1e-3`` or ``--reference -5,0,1`` would read the value as a flag (argparse
+    takes only ``-1`` or ``-.5`` for a negative number): join it to its option.  An empty
+    argument is refused, not dropped."""
     out = list(argv)
-    for i in range(len(out) - 1):
-        if out[i] in ("--reference", "--robot") and re.fullmatch(r"-[\d.][^ ]*", out[i + 1]):
-            out[i:i + 2] = [f"{out[i]}={out[i + 1]}", ""]
-    return [a for a in out if a != ""]
+    for i, a in enumerate(out):
+        if a == "":
+            raise UsageError(f"an empty argument (number {i + 1}) is not allowed: quote a "
+                             "value or leave the argument out")
+    joined, i = [], 0
+    while i < len(out):
+        a = out[i]
+        if (a.startswith("--") and "=" not in a and i + 1 < len(out)
+                and re.fullmatch(r"-[\d.][^ ]*", out[i + 1])):
+            joined.append(f"{a}={out[i + 1]}")
+            i += 2
+        else:
+            joined.append(a)
+            i += 1
+    return joined
+
+
+class _Given(argparse._StoreAction):
+    """Stores like ``store`` and notes that the flag was given (``args.given_``), so
+    that a flag the chosen command would ignore is refused rather than dropped."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        super().__call__(parser, namespace, values, option_string)
+        setattr(namespace, "given_", getattr(namespace, "given_", frozenset()) | {self.dest})
+
+
+def _given(args, dest: str) -> bool:
+    return dest in getattr(args, "given_", frozenset())
+
+
+def _refuse_conflicts(args) -> None:
+    """Refuse flags that contradict each other, or that the chosen controller ignores."""
+    if getattr(args, "no_disturbance", False) and _given(args, "disturbance"):
+        raise UsageError("give --no-disturbance or --disturbance KIND, not both")
+    if _given(args, "k0") and args.controller != "chwa":
+        own = ("--repaired-k0" if args.controller == "repaired"
+               else "its own gains (Options)")
+        raise UsageError(f"--k0 is the gain of --controller chwa, not of --controller "
+                         f"{args.controller}, which takes {own}")
+    for dest in ("repaired_k0", "repaired_smooth_width"):
+        if _given(args, dest) and args.controller != "repaired":
+            flag = "--" + dest.replace("_", "-")
+            raise UsageError(f"{flag} applies to --controller repaired, not to "
+                             f"--controller {args.controller}")
+    if getattr(args, "scheduler", None) is not None and _given(args, "workers"):
+        raise UsageError("give --workers N (processes here) or --scheduler ADDRESS (a dask "
+                         "cluster), not both")
 
 
 #: The actuator options of ``run`` and ``sweep``: flag, Actuators field, help.
@@ -105,9 +150,9 @@ _ACTUATOR_FLAGS = (("--speed-limit", "speed", "bound on |v_c| (m/s); none by def
 
 def _add_repaired_flags(parser) -> None:
     r = Repaired()
-    parser.add_argument("--repaired-k0", type=_number, default=r.k0,
+    parser.add_argument("--repaired-k0", type=_number, default=r.k0, action=_Given,
                         help=f"k0 of --controller repaired, < 1/sqrt(2) ({r.k0})")
-    parser.add_argument("--repaired-smooth-width", type=_width_or_none,
+    parser.add_argument("--repaired-smooth-width", type=_width_or_none, action=_Given,
                         default=r.smooth_width,
                         help="width of the smoothed |s_theta| of --controller repaired, or "
                              f"'none' for the surfaces' |s_theta| ({r.smooth_width})")
@@ -133,11 +178,16 @@ def _actuators(args):
 
 def _options(args) -> Options:
     """The :class:`Options` of ``run``'s or ``sweep``'s flags (``atol`` follows ``rtol``)."""
-    return Options(dt=args.dt, derivative=args.derivative, system=args.system,
-                   rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
-                   early_exit=getattr(args, "early_exit", None),
-                   repaired=Repaired(k0=args.repaired_k0,
-                                     smooth_width=args.repaired_smooth_width))
+    try:
+        return Options(dt=args.dt, derivative=args.derivative, system=args.system,
+                       rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
+                       early_exit=getattr(args, "early_exit", None),
+                       repaired=Repaired(k0=args.repaired_k0,
+                                         smooth_width=args.repaired_smooth_width))
+    except ParameterError as exc:
+        if str(exc).startswith(("rtol", "atol")):   # atol is rtol / 1000: the user's flag
+            raise UsageError(f"--rtol {args.rtol:g}: {exc}") from None
+        raise
 
 
 def _parser() -> _Parser:
@@ -156,10 +206,12 @@ def _parser() -> _Parser:
     run.add_argument("--seed", type=_seed, default=0, help="seed of the disturbance (0)")
     run.add_argument("--no-disturbance", action="store_true", help="f = 0")
     run.add_argument("--disturbance", choices=DISTURBANCE_KINDS, default=d.kind,
+                     action=_Given,
                      help=f"kind of f (Section IV's gaussian); bounded kinds at {d.bound:g}")
     run.add_argument("--derivative", choices=DERIVATIVES, default=o.derivative,
                      help="reading of d/dt|s_theta| in (20)/(33)")
-    run.add_argument("--k0", type=_number, default=g.k0, help=f"k0 > 1 ({g.k0})")
+    run.add_argument("--k0", type=_number, default=g.k0, action=_Given,
+                     help=f"k0 > 1 ({g.k0}) of --controller chwa")
     run.add_argument("--controller", choices=CONTROLLERS, default=o.controller,
                      help="the paper's (chwa, default), the repaired one (k0 < 1/sqrt 2, "
                           "exact reading) or a comparison controller; with "
@@ -194,7 +246,7 @@ def _parser() -> _Parser:
                     help="stop a run once settled this long (s); off by default")
     sw.add_argument("--out", type=Path, required=True,
                     help="the table: .parquet (pyarrow) or .csv")
-    sw.add_argument("--workers", type=_count, default=1,
+    sw.add_argument("--workers", type=_count, default=1, action=_Given,
                     help="processes on this machine (default: this process)")
     sw.add_argument("--scheduler", default=None,
                     help="address of a running dask scheduler, e.g. tcp://10.0.0.5:8786")
@@ -230,6 +282,23 @@ def _cases(args):
     return [Case(reference=ref, robot=Posture(*args.robot), label="custom")]
 
 
+#: The flag that sets each quantity :func:`polarsmc.sim.arguments.within_bound` checks.
+_BOUND_FLAGS = {"reference rho": "--reference", "robot rho": "--robot",
+                "reference v_r": "--vr", "reference omega_r": "--wr"}
+
+
+def _within_bound(cases, options) -> None:
+    from ..sim.arguments import within_bound
+
+    try:
+        within_bound(cases, options)
+    except ParameterError as exc:
+        flag = next((f for q, f in _BOUND_FLAGS.items() if str(exc).startswith(q)), None)
+        if flag is None or cases[0].label != "custom":
+            raise
+        raise UsageError(f"{flag}: {exc}") from None
+
+
 def _record(row, number):
     keys = ("status", "position_error", "heading_error", "final_v", "final_omega",
             "mode_switches", "settling_time", "t_end")
@@ -250,15 +319,90 @@ def _record_interval(dt: float, duration: float) -> float:
     return dt * max(1, min(round(0.01 / dt), n_steps))
 
 
+def _name_fits(path: Path, directory: Path) -> None:
+    """Refuse a name longer than ``directory``'s file system allows, counting the
+    temporary name it is first written under."""
+    from .files import temporary_name
+
+    try:
+        limit = os.pathconf(directory, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    room = limit - (len(os.fsencode(temporary_name(path).name)) - len(os.fsencode(path.name)))
+    if len(os.fsencode(path.name)) > room:
+        raise UsageError(f"cannot write {path}: the name is too long ({len(path.name)} "
+                         f"characters; at most {room} here, allowing for the temporary "
+                         "name it is written under first)")
+
+
+def _probe(path: Path, make, remove, final: Path) -> None:
+    """Create and remove ``path``'s temporary sibling, so that a place that cannot take
+    it is refused before the work, naming the ``final`` output."""
+    from .files import temporary_name
+
+    tmp = temporary_name(path)
+    try:
+        make(tmp)
+    except OSError as exc:
+        raise UsageError(f"cannot write {final}: {exc.strerror or exc}") from None
+    remove(tmp)
+
+
+def _create(tmp: Path) -> None:
+    os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+
+
 def _writable_dir(path: Path) -> None:
-    """Refuse early, creating nothing, if ``path``'s directory cannot take a new file."""
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
+    """Refuse early, creating nothing, if ``path`` cannot be written as a new file or
+    replace the one there (a read-only file is not replaced); the message names ``path``."""
+    from .files import is_read_only
+
+    if str(path).strip() == "":
+        raise UsageError("an output file name must not be empty")
+    final = Path(os.path.realpath(path)) if path.is_symlink() else path
+    if final.exists() and not final.is_file() and not final.is_dir():
+        return                       # a device or a pipe: written in place, not replaced
+    parent = final.parent if str(final.parent) else Path(".")
+    if not parent.exists():
         raise UsageError(f"cannot write {path}: no such directory {parent}")
-    if path.is_dir():
+    if not parent.is_dir():
+        raise UsageError(f"cannot write {path}: {parent} is not a directory")
+    if final.is_dir():
         raise UsageError(f"cannot write {path}: it is a directory")
+    if is_read_only(final):
+        raise UsageError(f"cannot write {path}: it is read-only; polarsmc does not replace "
+                         "a read-only file (make it writable or choose another name)")
+    _name_fits(final, parent)
     if not os.access(parent, os.W_OK | os.X_OK):
         raise UsageError(f"cannot write {path}: permission denied")
+    _probe(final, _create, os.unlink, path)
+
+
+def _writable_output_directory(out: Path) -> None:
+    """Refuse early, creating nothing, if ``out`` cannot become ``reproduce``'s output
+    directory: the message names ``out``."""
+    from .files import foreign_reason, is_output_directory
+
+    if str(out).strip() == "":
+        raise UsageError("--out must name a directory, got ''")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not is_output_directory(out):
+        raise UsageError(f"--out {out} is a non-empty directory that is not an unchanged "
+                         f"output of polarsmc reproduce ({foreign_reason(out)}; its "
+                         "manifest.json must list exactly the files there); choose a new "
+                         "directory")
+    path = out.absolute()
+    existing = next(p for p in (path, *path.parents) if p.exists())
+    if not existing.is_dir():
+        raise UsageError(f"cannot write {out}: {existing} is not a directory")
+    # the first directory to create (its temporary sibling is made first), and where
+    first = path if existing == path else next(p for p in (path, *path.parents)
+                                               if p.parent == existing)
+    _name_fits(path, first.parent)
+    if not os.access(first.parent, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {out}: permission denied")
+    _probe(first, os.mkdir, os.rmdir, out)
 
 
 def _run(args) -> int:
@@ -266,8 +410,10 @@ def _run(args) -> int:
     from .files import atomic_file
     from ..sim.simulate import simulate
 
+    _refuse_conflicts(args)
     cases = _cases(args)
     options = _options(args)
+    _within_bound(cases, options)
     dist = Disturbance(kind="none" if args.no_disturbance else args.disturbance)
     duration = args.duration if args.duration is not None else cases[0].duration
     if args.csv is not None:
@@ -300,20 +446,10 @@ def _run(args) -> int:
 
 
 def _reproduce(args) -> int:
-    from .files import atomic_directory, is_output_directory
+    from .files import atomic_directory
 
     out = args.out
-    if str(out).strip() == "":
-        raise UsageError("--out must name a directory, got ''")
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
-    if out.is_dir() and any(out.iterdir()) and not is_output_directory(out):
-        raise UsageError(f"--out {out} is a non-empty directory that polarsmc did not "
-                         "write (no manifest.json); choose a new or an earlier output "
-                         "directory")
-    existing = next(p for p in (out, *out.parents) if p.exists())
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise UsageError(f"cannot write {out}: permission denied")
+    _writable_output_directory(out)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -366,7 +502,9 @@ def _executor(args):
         def dask():
             try:
                 client = Client(args.scheduler, timeout=10)
-            except (OSError, TimeoutError) as exc:
+            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+                # unreachable, or an address it cannot parse (no port, unknown scheme) or
+                # use (tls:// without a security configuration)
                 raise UsageError(f"cannot reach the dask scheduler {args.scheduler}: "
                                  f"{exc}") from None
             with client:
@@ -381,13 +519,64 @@ def _executor(args):
     return contextlib.nullcontext(None)
 
 
+#: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
+#: core is what numba's compiled loop can use; more only share the cores).
+MAX_WORKERS = 61
+
+#: Memory one run of a sweep holds while the map's cases and summary rows are built and
+#: tabulated (bytes): its Case and grid row measured 8.5 kB (tracemalloc, map_cases), and
+#: its summary row.
+BYTES_PER_RUN = 12288
+
+
+def _allowed_workers() -> int:
+    """``--workers`` at most: the machine's CPUs (at least 2), and :data:`MAX_WORKERS`."""
+    return min(max(os.cpu_count() or 1, 2), MAX_WORKERS)
+
+
+def _sweep_within_budget(args) -> None:
+    """Refuse, before any case is built, a sweep whose runs x control periods or memory
+    break the default :class:`~polarsmc.sim.arguments.Limits`, or more workers than the
+    machine has CPUs (:func:`_allowed_workers`)."""
+    from ..sim.arguments import Limits, steps
+    from ..studies.regions import MAPS
+
+    allowed = _allowed_workers()
+    if args.workers > allowed:
+        raise UsageError(f"--workers {_short(args.workers)}: at most {allowed} here (the "
+                         f"machine's {os.cpu_count()} CPUs, and never more than "
+                         f"{MAX_WORKERS}); more processes only share the same cores")
+    limits = Limits()
+    runs = args.grid ** 2 * args.headings            # Python ints: no overflow
+    n_steps = steps(MAPS[args.map].duration, args.dt, "the map's duration")
+    what = (f"--grid {_short(args.grid)} and --headings {_short(args.headings)} make "
+            f"{_short(runs)} runs")
+    if runs * n_steps > limits.max_steps:
+        raise UsageError(f"{what} of {n_steps} control periods each, "
+                         f"{_short(runs * n_steps)} "
+                         f"robot-steps, beyond the limit of {limits.max_steps:.3g} "
+                         "(polarsmc.Limits); use a coarser grid or fewer headings")
+    if runs * BYTES_PER_RUN > limits.max_bytes:
+        raise UsageError(f"{what}, about {_short(runs * BYTES_PER_RUN // 2**30)} GiB to hold, "
+                         f"beyond the limit of {limits.max_bytes / 2**30:.3g} GiB "
+                         "(polarsmc.Limits); use a coarser grid or fewer headings")
+
+
+def _short(n: int) -> str:
+    """A whole number of any size, shortened for a message (no float: no overflow)."""
+    text = str(n)
+    return text if len(text) <= 12 else f"{text[0]}.{text[1:3]}e+{len(text) - 1}"
+
+
 def _sweep(args) -> int:
     from .files import atomic_file
     from ..studies.regions import map_verdict, region_map
 
+    _refuse_conflicts(args)
     suffix = args.out.suffix.lower()
     if suffix not in (".parquet", ".csv"):
         raise UsageError(f"--out must end in .parquet or .csv, got {args.out.name!r}")
+    _sweep_within_budget(args)
     _writable_dir(args.out)
     options = _options(args)
     actuators = _actuators(args)
@@ -469,6 +658,9 @@ def main(argv=None) -> int:
         previous = None
     try:
         args = _parser().parse_args(_join_negative_triples(argv))
+        if sys.stdout is None:          # started with stdout closed (>&-)
+            raise UsageError("standard output is closed (>&-); nothing could be "
+                             "reported: give it a file or /dev/null")
         command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
         return command(args)
     except (UsageError, ParameterError) as exc:

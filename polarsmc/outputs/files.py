@@ -10,13 +10,19 @@ package version, the SHA-256 of every file), then renamed into place.
 from __future__ import annotations
 
 import contextlib
+import errno
 import hashlib
 import json
 import os
 import shutil
+import stat
 from pathlib import Path
 
-__all__ = ["atomic_file", "atomic_directory", "MANIFEST", "sha256"]
+__all__ = ["atomic_file", "atomic_directory", "MANIFEST", "sha256", "is_output_directory",
+           "foreign_reason", "temporary_name", "is_read_only"]
+
+#: What :func:`atomic_directory`'s caller records as the command in its manifest.
+COMMAND = "polarsmc reproduce"
 
 #: Name of the file that marks a complete output directory, written last.
 MANIFEST = "manifest.json"
@@ -35,6 +41,42 @@ def _fsync(path: Path) -> None:
         os.close(fd)
 
 
+def temporary_name(path) -> Path:
+    """The temporary sibling :func:`atomic_file` and :func:`atomic_directory` write first.
+
+    Examples
+    --------
+    >>> import os
+    >>> temporary_name("out/x.csv") == Path(f"out/.x.csv.{os.getpid()}.tmp")
+    True
+    """
+    path = Path(path)
+    return path.with_name(f".{path.name}.{os.getpid()}.tmp")
+
+
+def is_read_only(path) -> bool:
+    """Whether ``path`` is an existing file that nobody may write (no write bit set), which
+    :func:`atomic_file` refuses to replace (even for root, whom ``os.access`` lets by).
+
+    Examples
+    --------
+    >>> is_read_only("/nonexistent/file")
+    False
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return stat.S_ISREG(mode) and not mode & 0o222
+
+
+def _renamed(exc: OSError, tmp: Path, path: Path) -> OSError:
+    """``exc`` naming the final ``path`` instead of the temporary ``tmp``."""
+    if exc.filename is not None and Path(exc.filename) == tmp:
+        return type(exc)(exc.errno, exc.strerror, str(path))
+    return exc
+
+
 @contextlib.contextmanager
 def atomic_file(path):
     """Yield a temporary path beside ``path``; on success it replaces ``path``.
@@ -50,25 +92,101 @@ def atomic_file(path):
         Where to write.  On any exception (KeyboardInterrupt included) it is deleted and
         ``path`` is left as it was.  A ``path`` that exists and is not a regular file (a
         device such as ``/dev/full``, a named pipe) is yielded itself: it cannot be
-        replaced, and must not be.
+        replaced, and must not be.  A symbolic link is written through: its target is
+        replaced (atomically, in the target's directory) and the link stays.  The new
+        file keeps the mode of the one it replaces.
+
+    Raises
+    ------
+    PermissionError
+        ``path`` is a read-only file (:func:`is_read_only`): it is not replaced.  An
+        ``OSError`` while writing names ``path``, not the temporary name.
     """
     path = Path(path)
+    if path.is_symlink():
+        path = Path(os.path.realpath(path))     # write the target, keep the link
     if path.exists() and not path.is_file():
         yield path                  # a device or a pipe (/dev/stdout): nothing to replace
         return
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    if is_read_only(path):
+        raise PermissionError(errno.EACCES, "read-only file, not replaced", str(path))
+    mode = stat.S_IMODE(path.stat().st_mode) if path.exists() else None
+    tmp = temporary_name(path)
     try:
-        yield tmp
-        _fsync(tmp)
-        os.replace(tmp, path)
+        try:
+            yield tmp
+            _fsync(tmp)
+            if mode is not None:
+                os.chmod(tmp, mode)
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise _renamed(exc, tmp, path) from None
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
 
 
-def is_output_directory(path: Path) -> bool:
-    """Whether ``path`` is a directory that :func:`atomic_directory` completed."""
-    return (Path(path) / MANIFEST).is_file()
+def foreign_reason(path) -> str | None:
+    """Why directory ``path`` is not one that :func:`atomic_directory` completed and that
+    nobody changed since (``None``: it is one, and may be replaced).
+
+    It is one if its ``manifest.json`` is this program's (a JSON object whose
+    ``"command"`` is ``"polarsmc reproduce"``, with a ``"files"`` table of checksums) and
+    the directory holds exactly those regular files, with those checksums, and the
+    manifest.
+
+    Parameters
+    ----------
+    path : str or Path
+        An existing directory.
+
+    Returns
+    -------
+    str or None
+        The first difference found, in words.
+    """
+    path = Path(path)
+    try:
+        manifest = json.loads((path / MANIFEST).read_text())
+    except FileNotFoundError:
+        return f"it has no {MANIFEST}"
+    except (OSError, ValueError):
+        return f"its {MANIFEST} is not a JSON manifest"
+    if not isinstance(manifest, dict) or manifest.get("command") != COMMAND:
+        return f"its {MANIFEST} was not written by {COMMAND}"
+    files = manifest.get("files")
+    if not isinstance(files, dict) or not all(isinstance(h, str) for h in files.values()):
+        return f"its {MANIFEST} has no list of files"
+    entries = {p.name: p for p in path.iterdir()}
+    extra = sorted(set(entries) - set(files) - {MANIFEST})
+    if extra:
+        return f"it holds {extra[0]!r}, which {MANIFEST} does not list"
+    for name, digest in files.items():
+        p = entries.get(name)
+        if p is None or p.is_symlink() or not p.is_file():
+            return f"{name!r}, listed in {MANIFEST}, is missing or not a regular file"
+        if sha256(p) != digest:
+            return f"{name!r} was changed after {COMMAND} wrote it"
+    return None
+
+
+def is_output_directory(path) -> bool:
+    """Whether ``path`` is a directory that :func:`atomic_directory` completed, unchanged
+    since: its manifest is this program's and lists exactly the files there, with their
+    checksums (see :func:`foreign_reason`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with atomic_directory(Path(d) / "out", {"command": "polarsmc reproduce"}) as t:
+    ...         _ = (t / "a.csv").write_text("1")
+    ...     before = is_output_directory(Path(d) / "out")
+    ...     _ = (Path(d) / "out" / "notes.txt").write_text("mine")
+    ...     before, is_output_directory(Path(d) / "out")
+    (True, False)
+    """
+    return Path(path).is_dir() and foreign_reason(path) is None
 
 
 @contextlib.contextmanager
@@ -77,8 +195,8 @@ def atomic_directory(path, record: dict):
 
     On success a manifest (``record`` plus the SHA-256 of every file) is written last and
     the directory is renamed into place, replacing an earlier output directory (one with
-    a manifest).  An existing directory that is not one is never touched: the caller
-    should refuse it first (:func:`is_output_directory`).
+    a manifest).  An existing non-empty directory that is not one (see
+    :func:`is_output_directory`) is never touched: it is refused.
 
     Parameters
     ----------
@@ -91,12 +209,23 @@ def atomic_directory(path, record: dict):
     ------
     Path
         The temporary directory to fill.
+
+    Raises
+    ------
+    FileExistsError
+        ``path`` is a non-empty directory that is not an unchanged output directory.
     """
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    if path.is_dir() and any(path.iterdir()) and not is_output_directory(path):
+        raise FileExistsError(errno.EEXIST, f"not an unchanged output directory "
+                              f"({foreign_reason(path)}), not replaced", str(path))
+    tmp = temporary_name(path)
     old = path.with_name(f".{path.name}.{os.getpid()}.old")
     shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir(parents=True)
+    try:
+        tmp.mkdir(parents=True)
+    except OSError as exc:
+        raise _renamed(exc, tmp, path) from None
     try:
         yield tmp
         files = {p.name: sha256(p) for p in sorted(tmp.iterdir()) if p.is_file()}

@@ -16,7 +16,7 @@ from .params import Actuators, Disturbance, Gains, Options, ParameterError, Swit
     check_positive, show
 
 __all__ = ["Limits", "as_cases", "as_gains", "as_seed_sequences", "as_block", "steps",
-           "common_duration", "defaults", "within_limits", "as_actuators"]
+           "common_duration", "defaults", "within_limits", "as_actuators", "within_bound"]
 
 
 def as_cases(cases) -> list:
@@ -60,6 +60,50 @@ def as_actuators(actuators, cases) -> Actuators:
                     f"actuators.{field} = {bound:g}; the actuators could not have "
                     "produced it (start within the bound)")
     return actuators
+
+
+def within_bound(cases, options: Options) -> None:
+    """Refuse a case that starts beyond ``options.diverge_bound``, which a run would
+    report as ``"diverged"`` at ``t = 0`` without having simulated anything.
+
+    Checked: the distance ``rho`` of the reference's start and of the robot, the
+    reference's velocities ``v_r``, ``omega_r`` and the robot's initial ``(v_c, omega_c)``.
+
+    Parameters
+    ----------
+    cases : list of Case
+        The runs.
+    options : Options
+        Holds the bound.
+
+    Raises
+    ------
+    ParameterError
+        Naming the case, the quantity (``reference rho``, ``robot rho``, ``reference v_r``,
+        ``reference omega_r``, ``initial v_c``, ``initial omega_c``) and the bound.
+
+    Examples
+    --------
+    >>> from polarsmc import Posture, Reference
+    >>> far = Case(Reference.constant(Posture(1e8, 0, 0), v=1, omega=0), Posture(1, 0, 0))
+    >>> within_bound([far], Options())
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: reference rho = 1e+08 of case '' is beyond the divergence bound ...
+    """
+    bound = options.diverge_bound
+    for c in cases:
+        ref = c.reference
+        for what, values in (("reference rho", (ref.start.rho,)), ("robot rho", (c.robot.rho,)),
+                             ("reference v_r", ref.v), ("reference omega_r", ref.omega),
+                             ("initial v_c", (c.velocity[0],)),
+                             ("initial omega_c", (c.velocity[1],))):
+            worst = max(abs(float(x)) for x in values)
+            if not worst <= bound:
+                raise ParameterError(
+                    f"{what} = {worst:.3g} of case {c.label!r} is beyond the divergence "
+                    f"bound {bound:g} (Options.diverge_bound): the run would stop "
+                    "'diverged' at once; scale the problem down")
 
 
 def as_gains(gains, n: int) -> list:

@@ -599,6 +599,9 @@ SYSTEMS = System.names()
 
 MAX_SUBSTEPS = 1000
 
+#: The range of :attr:`Options.rtol` in which a relative tolerance means something.
+RTOL_RANGE = (1e-13, 1e-2)
+
 
 @dataclass(frozen=True)
 class Options:
@@ -679,7 +682,10 @@ class Options:
         right-hand side is discontinuous (a Filippov system), which an adaptive
         Runge-Kutta method does not solve.
     rtol, atol : float
-        Relative and absolute tolerances of the continuous system's steps.
+        Relative and absolute tolerances of the continuous system's steps; ``atol > 0``
+        and ``RTOL_RANGE[0] <= rtol <= RTOL_RANGE[1]`` (1e-13 to 1e-2): below, the
+        tolerance is beneath the rounding of double precision; above, the error estimate
+        accepts any step up to ``max_step`` and error control is in effect off.
     max_step : float
         Largest step of the continuous system (s); it also bounds how late a switch of
         the supervisor can be seen.
@@ -746,6 +752,12 @@ class Options:
         if self.early_exit is not None:
             object.__setattr__(self, "early_exit", check_positive("early_exit",
                                                                   self.early_exit))
+        rtol = check_positive("rtol", self.rtol)
+        if not RTOL_RANGE[0] <= rtol <= RTOL_RANGE[1]:
+            raise ParameterError(
+                f"rtol must be >= {RTOL_RANGE[0]:g} and <= {RTOL_RANGE[1]:g} (below, beneath "
+                "double precision's rounding; above, no error control), got "
+                f"{show(self.rtol)}")
         _coerce(self, {n: check_positive for n in ("dt", "boundary_layer", "rho_eps", "det_tol",
                                                    "diverge_bound", "settle_distance",
                                                    "settle_heading", "rtol", "atol",

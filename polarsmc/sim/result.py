@@ -189,8 +189,9 @@ class SimResult:
     def to_frame(self):
         """Long table: one row per run and recorded instant, one column per signal.
 
-        Rows after a run stopped are dropped.  Raises ``ValueError`` if only the summary
-        was kept (``record_interval=None``).
+        Rows after a run stopped are dropped; an empty selection (``select()``) gives no
+        rows and the same columns.  Raises ``ValueError`` if only the summary was kept
+        (``record_interval=None``).
         """
         import pandas as pd
 
@@ -198,10 +199,12 @@ class SimResult:
             raise ValueError("this result kept only the summary (record_interval=None); "
                              "simulate with a record_interval to get time series")
         n_t = self.time.size
-        frame = pd.DataFrame(self.signals.reshape(self.n_runs * n_t, -1),
-                             columns=list(self.names))
+        frame = pd.DataFrame(self.signals.reshape(self.n_runs * n_t, len(self.names)),
+                             columns=list(self.names))    # an empty selection: no rows
         frame.insert(0, "t", np.tile(self.time, self.n_runs))
-        frame.insert(0, "label", np.repeat(np.array(self.labels, dtype=object), n_t))
+        labels = np.repeat(np.array(self.labels, dtype=object), n_t)
+        # an empty selection: the column type pandas infers for labels (it infers none)
+        frame.insert(0, "label", labels if labels.size else pd.Series([], dtype=str))
         frame.insert(0, "run", np.repeat(np.arange(self.n_runs), n_t))
         frame["mode"] = frame["mode"].astype("Int64")
         keep = frame["t"].to_numpy() <= np.repeat(self.t_end, n_t) + 1e-12

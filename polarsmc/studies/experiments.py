@@ -22,7 +22,7 @@ from ..laws.sliding import determinant, g_of_errors
 from ..base.enums import Mode, Signum
 from ..model.kinematics import wrap_angle
 from ..sim.packing import law_gains
-from ..sim.params import Disturbance, Options
+from ..sim.params import Disturbance, Options, ParameterError
 from ..model.reference import Posture
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
@@ -461,8 +461,9 @@ def parallel_summary(cases, *, executor=None, chunk: int = 2000, seed=0, progres
     cases : list of Case
         The runs.
     executor : concurrent.futures.Executor, optional
-        ``ProcessPoolExecutor`` (with ``mp_context=multiprocessing.get_context("spawn")``:
-        numba's worker threads make a forked child unsafe),
+        ``ProcessPoolExecutor`` (with ``mp_context=multiprocessing.get_context("spawn")``
+        or ``"forkserver"``: numba's worker threads make a forked child unsafe, and a
+        pool that forks is refused with a ParameterError),
         ``distributed.Client.get_executor()``...; default: run the chunks here, one after
         the other (each one uses numba's threads).
     chunk : int
@@ -485,6 +486,12 @@ def parallel_summary(cases, *, executor=None, chunk: int = 2000, seed=0, progres
 
     from ..sim.arguments import as_cases, as_seed_sequences
 
+    start = getattr(getattr(executor, "_mp_context", None), "get_start_method", None)
+    if start is not None and start() == "fork":
+        raise ParameterError("executor: a process pool that forks its workers is unsafe "
+                             "here (numba's threads do not survive a fork); create it with "
+                             "mp_context=multiprocessing.get_context('spawn') or "
+                             "'forkserver'")
     cases = as_cases(cases)
     seeds = as_seed_sequences(seed, len(cases))
     bounds = [(a, min(a + chunk, len(cases))) for a in range(0, len(cases), chunk)]
