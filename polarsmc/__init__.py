@@ -12,13 +12,27 @@ import signal as _signal
 import sys as _sys
 
 
+def _is_worker() -> bool:
+    """Whether this process is a multiprocessing child (a worker of ``sweep --workers``):
+    a spawned child is given its parent's ``sys.argv``, so it would pass for the command
+    line, and must not answer signals as if it were."""
+    mp = _sys.modules.get("multiprocessing")
+    if mp is None:
+        return False
+    current = mp.current_process()
+    return (getattr(current, "_inheriting", False) or current.name != "MainProcess"
+            or mp.parent_process() is not None)
+
+
 def _is_cli_process() -> bool:
     """Whether this process is the command line (``python -m polarsmc`` or the
-    ``polarsmc`` script): its imports (numba's, a few seconds cold) run before
-    :func:`polarsmc.outputs.cli.main` can handle a signal, so this module does it meanwhile."""
+    ``polarsmc`` script), not one of its workers: its imports (numba's, a few seconds
+    cold) run before :func:`polarsmc.outputs.cli.main` can handle a signal, so this
+    module does it meanwhile."""
     argv = getattr(_sys, "orig_argv", [])
-    return (argv[1:3] == ["-m", "polarsmc"]
-            or bool(_sys.argv) and _os.path.basename(_sys.argv[0]) == "polarsmc")
+    return not _is_worker() and (
+        argv[1:3] == ["-m", "polarsmc"]
+        or bool(_sys.argv) and _os.path.basename(_sys.argv[0]) == "polarsmc")
 
 
 def _starting_up(status: int, what: str):

@@ -8,12 +8,15 @@ and one line on stderr.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import multiprocessing.context
 import os
 import re
 import signal
 import sys
+import threading
 from pathlib import Path
 
 from ..base.enums import System
@@ -29,6 +32,42 @@ class UsageError(Exception):
 
 class Terminated(BaseException):
     """SIGTERM arrived; unwinds like KeyboardInterrupt so that temporary files go."""
+
+
+class WorkerDied(Exception):
+    """A worker process of ``sweep --workers`` died; reported as one line, exit status 1."""
+
+
+#: The worker processes started by the current ``sweep --workers`` pool.
+_WORKERS: list = []
+
+
+class _QuietProcess(multiprocessing.context.SpawnProcess):
+    """A spawned worker that ignores SIGINT from its first instruction: Ctrl-C reaches the
+    whole process group, and only the command line must answer it (by cancelling the
+    work).  SIGINT is ignored around the fork, which the new interpreter inherits, and
+    blocked meanwhile so that one arriving then reaches this process afterwards."""
+
+    def start(self):
+        if threading.current_thread() is not threading.main_thread():
+            super().start()
+        else:
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+            try:
+                previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+                try:
+                    super().start()
+                finally:
+                    signal.signal(signal.SIGINT, previous)
+            finally:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        _WORKERS.append(self)
+
+
+class _QuietSpawn(multiprocessing.context.SpawnContext):
+    """The ``spawn`` start method, with :class:`_QuietProcess` workers."""
+
+    Process = _QuietProcess
 
 
 class _Parser(argparse.ArgumentParser):
@@ -489,8 +528,6 @@ def _reproduce(args) -> int:
 
 def _executor(args):
     """A context manager giving the executor the sweep runs on (None: in-process)."""
-    import contextlib
-
     if args.scheduler is not None:
         try:
             from distributed import Client
@@ -511,12 +548,48 @@ def _executor(args):
                 yield client.get_executor()
         return dask()
     if args.workers > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        return ProcessPoolExecutor(args.workers,
-                                   mp_context=multiprocessing.get_context("spawn"))
+        return _process_pool(args.workers)
     return contextlib.nullcontext(None)
+
+
+def _died(process) -> str:
+    code = process.exitcode
+    if code is not None and code < 0:
+        try:
+            return f"was killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"was killed by signal {-code}"
+    return f"exited with status {code}"
+
+
+@contextlib.contextmanager
+def _process_pool(workers: int):
+    """A spawn process pool whose workers ignore SIGINT; an exception here (SIGINT,
+    SIGTERM, a bad result) cancels the queued chunks and stops the running ones at
+    once, and a worker that dies is reported by its pid (:class:`WorkerDied`)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    _WORKERS.clear()
+    pool = ProcessPoolExecutor(workers, mp_context=_QuietSpawn())
+    try:
+        yield pool
+    except BaseException as exc:
+        pool.shutdown(wait=False, cancel_futures=True)
+        dead = [p for p in _WORKERS if p.exitcode not in (None, 0)]
+        for p in _WORKERS:
+            if p.exitcode is None:
+                p.terminate()
+        for p in _WORKERS:
+            p.join(timeout=10)
+        if isinstance(exc, BrokenProcessPool) and dead:
+            raise WorkerDied(f"worker process pid {dead[0].pid} {_died(dead[0])}; the sweep "
+                             "stopped and nothing was written") from None
+        raise
+    else:
+        pool.shutdown(wait=True)
+    finally:
+        _WORKERS.clear()
 
 
 #: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
@@ -647,8 +720,9 @@ def main(argv=None) -> int:
     """Entry point of the ``polarsmc`` console script.
 
     Exit status: 0 done; 2 bad input or an output that cannot be written (one line on
-    stderr); 130 interrupted (SIGINT), 143 terminated (SIGTERM), leaving no partial file
-    under a final name.  A closed stdout (``polarsmc run ... | head``) ends quietly.
+    stderr); 1 a worker process of ``sweep --workers`` died (one line naming it); 130
+    interrupted (SIGINT), 143 terminated (SIGTERM), leaving no partial file under a final
+    name (a parallel sweep cancels its queued work and stops its workers at once).  A closed stdout (``polarsmc run ... | head``) ends quietly.
     """
     called = argv is not None          # from Python: put SIGTERM back afterwards
     argv = sys.argv[1:] if argv is None else argv
@@ -665,6 +739,8 @@ def main(argv=None) -> int:
         return command(args)
     except (UsageError, ParameterError) as exc:
         return _error(f"error: {exc}", 2)
+    except WorkerDied as exc:
+        return _error(f"error: {exc}", 1)
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)       # the reader has gone: stop quietly
         os.dup2(devnull, sys.stdout.fileno())
