@@ -44,6 +44,16 @@ def _fsync(path: Path) -> None:
 def temporary_name(path) -> Path:
     """The temporary sibling :func:`atomic_file` and :func:`atomic_directory` write first.
 
+    Parameters
+    ----------
+    path : str or Path
+        The final name.
+
+    Returns
+    -------
+    Path
+        ``.NAME.PID.tmp`` in the same directory.
+
     Examples
     --------
     >>> import os
@@ -57,6 +67,16 @@ def temporary_name(path) -> Path:
 def is_read_only(path) -> bool:
     """Whether ``path`` is an existing file that nobody may write (no write bit set), which
     :func:`atomic_file` refuses to replace (even for root, whom ``os.access`` lets by).
+
+    Parameters
+    ----------
+    path : str or Path
+        Any path.
+
+    Returns
+    -------
+    bool
+        False for a missing file, a directory or a device.
 
     Examples
     --------
@@ -174,6 +194,16 @@ def is_output_directory(path) -> bool:
     """Whether ``path`` is a directory that :func:`atomic_directory` completed, unchanged
     since: its manifest is this program's and lists exactly the files there, with their
     checksums (see :func:`foreign_reason`).
+
+    Parameters
+    ----------
+    path : str or Path
+        A directory.
+
+    Returns
+    -------
+    bool
+        Whether :func:`atomic_directory` may replace it.
 
     Examples
     --------
