@@ -33,6 +33,8 @@ def _refused(args, capsys, *fragments):
 @pytest.mark.parametrize("rtol", ["0.5", "5", "1e300", "1e-322", "1e-14"])
 def test_rtol_outside_its_meaningful_range_is_refused_naming_the_flag(rtol, capsys):
     """0.5, 5, 1e300 switched error control off (status ok); 1e-322 said 'atol'."""
+    assert f"--rtol {float(rtol)!r}:" in _refused(["run", "--scenario", "1", "--rtol", rtol],
+                                                  capsys)
     err = _refused(["run", "--scenario", "1", "--system", "continuous", "--rtol", rtol,
                     "--duration", "0.1"], capsys, "--rtol", "1e-13", "0.01")
     assert "atol" not in err

@@ -225,7 +225,7 @@ def _options(args) -> Options:
                                          smooth_width=args.repaired_smooth_width))
     except ParameterError as exc:
         if str(exc).startswith(("rtol", "atol")):   # atol is rtol / 1000: the user's flag
-            raise UsageError(f"--rtol {args.rtol:g}: {exc}") from None
+            raise UsageError(f"--rtol {args.rtol!r}: {exc}") from None
         raise
 
 
