@@ -10,6 +10,10 @@
 
 All are NamedTuples or NumPy structured dtypes, which numba compiles to fixed offsets: the
 loop reads ``st.rho`` and ``opt.rho_eps``, never an index constant into a float vector.
+One array is the exception, ``KernelOptions.law``: each controller's own gains, packed by
+its registry entry and read back into that controller's NamedTuple by the ``unpack`` next
+to its ``pack`` (:mod:`polarsmc.laws.dixon`), so that one compiled loop serves every
+controller and a gain is named everywhere but in that pair.
 """
 
 from __future__ import annotations

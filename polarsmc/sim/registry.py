@@ -5,7 +5,7 @@ controller: its name (``Options.controller``) and integer code, which field of
 :class:`~polarsmc.sim.params.Options` holds its own gains, how those are packed into the
 floats of ``KernelOptions.law``, how many controller states it integrates and where they
 start, to which cases it applies, and whether Table I's supervisor drives it.  The
-compiled loops reach a controller only through the three switches at the end of this
+compiled loops reach a controller only through the four switches at the end of this
 module (:func:`comparison_control`, :func:`state_rate`, :func:`state_step`,
 :func:`state_project`), so adding a controller is its law module under
 :mod:`polarsmc.laws`, its gains record, its code in :class:`~polarsmc.base.enums.Controller`,
