@@ -17,17 +17,33 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $(STAMP)
 
-# The notebooks run two at a time (one per core) into a fresh jupyter-cache, which the
-# build then reads; the cache is wiped first, so it never serves outputs of an older
-# package (it keys on the notebooks' code only).
+# `make book` is a file target, _build/book.keys: it runs again only when a file it reads
+# is newer, and then executes only the notebooks whose key changed.  A notebook's key is a
+# SHA-256 of its code cells and of every tracked file under polarsmc/, environment.lock,
+# pyproject.toml, _toc.yml and benchmarks/*.json (book/_ext/downloads.py: notebook_keys);
+# jupyter-cache alone matches on the code cells, so it would serve an older package's
+# outputs.  `prepare` drops the cached run of each notebook whose key differs from the
+# one the cache holds (all of them when the package changed; none when only prose did),
+# then the outdated notebooks run two at a time (one per core) and the build reads the
+# cache.  So `make test` after `make book` executes nothing again for the book.
 NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n 's|^ *- file: *||p' _toc.yml)))
 CACHE     := _build/.jupyter_cache
+BOOK      := _build/book.keys
+PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polarsmc -type f))
+BOOK_SRC  := $(NOTEBOOKS) $(PACKAGE) environment.lock pyproject.toml _toc.yml _config.yml \
+             $(wildcard benchmarks/*.json book/*.md book/*.bib book/_ext/*.py) \
+             $(shell find book/_static book/_extra -type f 2>/dev/null)
 
-book: venv
-	rm -rf _build/html _build/.doctrees _build/jupyter_execute $(CACHE)
+book: $(BOOK)
+
+$(BOOK): $(STAMP) $(BOOK_SRC)
+	rm -f $(BOOK)
+	$(BIN)/python book/_ext/downloads.py prepare $(CACHE) $(NOTEBOOKS)
 	printf 'y\n' | $(BIN)/jcache notebook -p $(CACHE) add $(NOTEBOOKS) >/dev/null
 	$(BIN)/jcache project -p $(CACHE) execute --executor local-parallel --timeout 600
+	rm -rf _build/html _build/.doctrees _build/jupyter_execute
 	$(BIN)/jupyter-book build . --path-output . -W -n --keep-going
+	cp $(CACHE)/polarsmc-keys.json $(BOOK)
 
 # the whole book as one PDF, printed offline by Debian's chromium: _build/pdf/polarsmc.pdf
 # (after `make book` it reuses that build's executed notebooks; see book/_ext/pdf.py)
@@ -40,7 +56,7 @@ pdf: venv
 # polarsmc's cache and then checked by unpickling them; that cache now holds and reads
 # only polarsmc's functions, each file checked by its SHA-256 (polarsmc/_numba_cache.py).
 XDIST ?= -n 2 --dist loadfile
-test: book
+test: $(BOOK)
 	$(BIN)/python -m pytest $(XDIST)
 
 bench: venv

@@ -191,3 +191,126 @@ def test_the_nbval_comparison_fails_on_a_changed_number_and_ignores_an_address()
     address, out = _nbval_on("address", "<object object at 0x7f00aa>\n",
                              "print('<object object at 0x55bb01>')")
     assert address == 0, out
+
+
+def _downloads():
+    """book/_ext/downloads.py, the module that keys the book's notebook cache."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "polarsmc_book_downloads", ROOT / "book" / "_ext" / "downloads.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _tiny_repo(root: Path, code="x = 1", prose="# One"):
+    """A repository outside git with a one-file package and a two-cell notebook."""
+    import nbformat
+
+    (root / "polarsmc").mkdir(exist_ok=True)
+    (root / "polarsmc" / "a.py").write_text("A = 1\n")
+    for name in ("environment.lock", "pyproject.toml", "_toc.yml"):
+        (root / name).write_text(f"{name}\n")
+    (root / "book").mkdir(exist_ok=True)
+    for stem in ("one", "two"):
+        nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(prose),
+                                             nbformat.v4.new_code_cell(f"{code}  # {stem}")])
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                     "language": "python"}
+        nbformat.write(nb, root / "book" / f"{stem}.ipynb")
+    return ["book/one.ipynb", "book/two.ipynb"]
+
+
+def test_the_notebook_key_follows_the_package_and_the_code_not_the_prose(tmp_path):
+    dl = _downloads()
+    notebooks = _tiny_repo(tmp_path)
+    first = dl.notebook_keys(notebooks, tmp_path)
+    assert set(first) == set(notebooks) and first == dl.notebook_keys(notebooks, tmp_path)
+    _tiny_repo(tmp_path, prose="# One, reworded")           # markdown only: same keys
+    assert dl.notebook_keys(notebooks, tmp_path) == first
+    _tiny_repo(tmp_path, code="x = 2")                       # a code cell: new keys
+    assert dl.notebook_keys(notebooks, tmp_path)["book/one.ipynb"] != first["book/one.ipynb"]
+    _tiny_repo(tmp_path)
+    assert dl.notebook_keys(notebooks, tmp_path) == first
+    for changed in ("polarsmc/a.py", "environment.lock"):    # the package or the lock
+        before = (tmp_path / changed).read_text()
+        (tmp_path / changed).write_text(before + "# changed\n")
+        after = dl.notebook_keys(notebooks, tmp_path)
+        assert all(after[nb] != first[nb] for nb in notebooks), changed
+        (tmp_path / changed).write_text(before)
+    assert dl.notebook_keys(notebooks, tmp_path) == first
+
+
+def test_preparing_the_cache_drops_only_the_notebooks_whose_key_changed(tmp_path):
+    import nbformat
+    from jupyter_cache import get_cache
+    from jupyter_cache.base import CacheBundleIn
+
+    dl = _downloads()
+    notebooks = _tiny_repo(tmp_path)
+    cache_dir = tmp_path / "cache"
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == notebooks   # new cache
+    cache = get_cache(cache_dir)
+
+    def store(nb):                 # what an execution leaves: the notebook with outputs
+        data = nbformat.read(tmp_path / nb, as_version=4)
+        data.cells[1].outputs = [nbformat.v4.new_output("stream", name="stdout", text="1")]
+        cache.cache_notebook_bundle(CacheBundleIn(data, str(tmp_path / nb)),
+                                    check_validity=False)
+
+    def cached():
+        cache = get_cache(cache_dir)         # opened afresh: prepare may wipe the folder
+        found = []
+        for nb in notebooks:
+            try:
+                cache.match_cache_notebook(nbformat.read(tmp_path / nb, as_version=4))
+                found.append(nb)
+            except KeyError:
+                pass
+        return found
+
+    for nb in notebooks:
+        store(nb)
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == [] and cached() == notebooks
+    _tiny_repo(tmp_path, prose="# prose only")
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == [] and cached() == notebooks
+    (tmp_path / "polarsmc" / "a.py").write_text("A = 2\n")      # the package changed
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == notebooks
+    assert cached() == []
+    for nb in notebooks:
+        store(nb)
+    (tmp_path / "book" / "two.ipynb").write_text(
+        (tmp_path / "book" / "two.ipynb").read_text().replace("x = 1", "x = 3"))
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == ["book/two.ipynb"]
+    assert cached() == ["book/one.ipynb"]
+    (cache_dir / dl.KEYS_FILE).unlink()          # a cache of unknown provenance: wiped
+    assert dl.prepare_cache(cache_dir, notebooks, tmp_path) == notebooks
+    assert cached() == []
+
+
+def _make_dry_run(*what_if):
+    import shutil
+    import subprocess
+
+    if shutil.which("make") is None:
+        pytest.skip("no make")
+    args = ["make", "-n", *(f"--what-if={f}" for f in what_if), "test"]
+    return subprocess.run(args, cwd=ROOT, capture_output=True, text=True,
+                          check=True).stdout
+
+
+def test_make_test_after_make_book_executes_no_notebook_again():
+    if not (ROOT / "_build" / "book.keys").is_file():
+        if os.environ.get("POLARSMC_REQUIRE_BROWSER") == "1":
+            pytest.fail("the book is not built (required in CI): run `make book`")
+        pytest.skip("the book is not built: run `make book` first")
+    plan = _make_dry_run()
+    if "jcache" in plan:                 # a source is newer than the build: say which
+        pytest.skip("a file the book reads changed after `make book`")
+    assert "pytest" in plan and "jupyter-book" not in plan, plan
+    # foils: a notebook or a package file newer than the build brings the build back
+    for newer in ("book/01_introduction.ipynb", "polarsmc/__init__.py", "environment.lock"):
+        plan = _make_dry_run(newer)
+        assert "downloads.py prepare" in plan and "jcache" in plan and \
+            "jupyter-book build" in plan, (newer, plan)

@@ -104,3 +104,181 @@ def setup(app):
     app.connect("html-page-context", _add_button, priority=502)
     app.connect("build-finished", _copy_executed)
     return {"parallel_read_safe": True, "parallel_write_safe": False}
+
+
+# ---- the notebook cache's key ------------------------------------------------------
+# jupyter-cache matches a notebook by its code cells only, so on its own it would serve
+# the outputs of an older package.  `make book` therefore keys every notebook on what its
+# execution reads besides its code: the package's tracked sources, the lock and the
+# project files the notebooks open.  Before executing, the cache drops the record of each
+# notebook whose key differs from the one the cache was filled with (all of them when the
+# package changed, one when only its code did) and keeps the others; a markdown cell is
+# not part of any key.  CLI: python book/_ext/downloads.py prepare CACHE NOTEBOOK...
+#                            python book/_ext/downloads.py keys NOTEBOOK...
+
+import hashlib  # noqa: E402
+import json  # noqa: E402
+import subprocess  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+# files outside polarsmc/ that a notebook's execution reads or installs from
+INPUTS = ("environment.lock", "pyproject.toml", "_toc.yml")
+INPUT_GLOBS = ("benchmarks/*.json",)
+KEYS_FILE = "polarsmc-keys.json"
+
+
+def _git(root, *args):
+    try:
+        done = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True,
+                              check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return done.stdout
+
+
+def package_files(root=ROOT):
+    """The files whose contents every notebook's key covers, sorted.
+
+    Parameters
+    ----------
+    root : pathlib.Path
+        The repository.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Every file git tracks under ``polarsmc/`` (outside a git checkout, every
+        ``*.py`` there), the lock, pyproject.toml, _toc.yml and benchmarks/*.json.
+    """
+    root = Path(root)
+    tracked = _git(root, "ls-files", "-z", "polarsmc")
+    if tracked is None:
+        files = sorted(root.glob("polarsmc/**/*.py"))
+    else:
+        files = [root / p for p in tracked.split("\0") if p]
+    files += [root / p for p in INPUTS]
+    for pattern in INPUT_GLOBS:
+        files += sorted(root.glob(pattern))
+    return sorted({f for f in files if f.is_file()})
+
+
+def package_key(root=ROOT) -> str:
+    """SHA-256 of the package's sources and the other inputs (`package_files`)."""
+    root = Path(root)
+    h = hashlib.sha256()
+    for f in package_files(root):
+        h.update(f.relative_to(root).as_posix().encode() + b"\0")
+        h.update(hashlib.sha256(f.read_bytes()).digest())
+    return h.hexdigest()
+
+
+def code_key(notebook) -> str:
+    """SHA-256 of what jupyter-cache matches a notebook on: its code cells and kernel.
+
+    Markdown and raw cells, outputs and execution counts do not enter it.
+    """
+    data = json.loads(Path(notebook).read_text(encoding="utf-8"))
+    cells = [{"source": "".join(c["source"]) if isinstance(c["source"], list)
+              else c["source"], "metadata": c.get("metadata", {})}
+             for c in data["cells"] if c["cell_type"] == "code"]
+    kernel = data.get("metadata", {}).get("kernelspec", {})
+    text = json.dumps({"kernelspec": kernel, "cells": cells}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def notebook_keys(notebooks, root=ROOT) -> dict:
+    """Each notebook's cache key: its code, the package and, if it prints it, the commit.
+
+    Parameters
+    ----------
+    notebooks : iterable of str or pathlib.Path
+        The notebooks, relative to `root` or absolute.
+    root : pathlib.Path
+        The repository.
+
+    Returns
+    -------
+    dict
+        ``{path relative to root: hex key}``; a key changes when a file of
+        `package_files` or a code cell of that notebook changes, and not when a
+        markdown cell does.  A notebook that prints the source state
+        (``source_state(``) also keys on the commit and the working tree's status.
+
+    Examples
+    --------
+    >>> keys = notebook_keys(["book/01_introduction.ipynb"])
+    >>> len(keys["book/01_introduction.ipynb"])
+    64
+    """
+    root = Path(root)
+    shared = package_key(root)
+    keys = {}
+    for nb in notebooks:
+        path = Path(nb) if Path(nb).is_absolute() else root / nb
+        parts = [shared, code_key(path)]
+        if "source_state(" in path.read_text(encoding="utf-8"):
+            parts += [_git(root, "rev-parse", "HEAD") or "",
+                      _git(root, "status", "--porcelain") or ""]
+        keys[path.relative_to(root).as_posix()] = \
+            hashlib.sha256("\n".join(parts).encode()).hexdigest()
+    return keys
+
+
+def prepare_cache(cache_path, notebooks, root=ROOT) -> list:
+    """Drop from the cache every notebook whose key changed; record the new keys.
+
+    A cache without a keys file (one a build left half-filled, or of an older
+    Makefile) is wiped whole.  The keys are written before the notebooks execute,
+    so a build stopped half-way leaves no record under a key it does not hold.
+
+    Parameters
+    ----------
+    cache_path : str or pathlib.Path
+        The jupyter-cache folder.
+    notebooks : iterable of str or pathlib.Path
+        The book's notebooks.
+    root : pathlib.Path
+        The repository.
+
+    Returns
+    -------
+    list of str
+        The notebooks that will be executed again.
+    """
+    from jupyter_cache import get_cache
+
+    cache_path = Path(cache_path)
+    keys = notebook_keys(notebooks, root)
+    keys_file = cache_path / KEYS_FILE
+    old = json.loads(keys_file.read_text()) if keys_file.is_file() else None
+    if old is None and cache_path.exists():
+        shutil.rmtree(cache_path)
+    stale = [nb for nb in keys if (old or {}).get(nb) != keys[nb]]
+    if cache_path.exists():
+        import nbformat
+
+        cache = get_cache(cache_path)
+        for nb in stale:
+            try:
+                record = cache.match_cache_notebook(
+                    nbformat.read(Path(root) / nb, as_version=4))
+            except KeyError:
+                continue
+            cache.remove_cache(record.pk)
+    cache_path.mkdir(parents=True, exist_ok=True)
+    keys_file.write_text(json.dumps(keys, indent=1, sort_keys=True) + "\n")
+    return stale
+
+
+if __name__ == "__main__":
+    import sys
+
+    command, args = sys.argv[1], sys.argv[2:]
+    if command == "prepare":
+        again = prepare_cache(args[0], args[1:])
+        print(f"notebook cache {args[0]}: {len(args) - 1 - len(again)} notebooks reused, "
+              f"{len(again)} to execute" + (f" ({', '.join(again)})" if again else ""))
+    elif command == "keys":
+        print(json.dumps(notebook_keys(args), indent=1, sort_keys=True))
+    else:
+        sys.exit(f"unknown command {command!r}: prepare CACHE NB... | keys NB...")
