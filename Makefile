@@ -19,8 +19,8 @@ $(STAMP): environment.lock pyproject.toml
 
 # `make book` is a file target, _build/book.keys: it runs again only when a file it reads
 # is newer, and then executes only the notebooks whose key changed.  A notebook's key is a
-# SHA-256 of its code cells and of every tracked file under polarsmc/, environment.lock,
-# pyproject.toml, _toc.yml and benchmarks/*.json (book/_ext/downloads.py: notebook_keys);
+# SHA-256 of its code cells, every tracked file under polarsmc/, environment.lock,
+# pyproject.toml and the project files its code names (book/_ext/downloads.py);
 # jupyter-cache alone matches on the code cells, so it would serve an older package's
 # outputs.  `prepare` drops the cached run of each notebook whose key differs from the
 # one the cache holds (all of them when the package changed; none when only prose did),
@@ -31,7 +31,8 @@ CACHE     := _build/.jupyter_cache
 BOOK      := _build/book.keys
 PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polarsmc -type f))
 BOOK_SRC  := $(NOTEBOOKS) $(PACKAGE) environment.lock pyproject.toml _toc.yml _config.yml \
-             $(wildcard benchmarks/*.json book/*.md book/*.bib book/_ext/*.py) \
+             $(filter-out benchmarks/book.json,$(wildcard benchmarks/*.json)) \
+             $(wildcard book/*.md book/*.bib book/_ext/*.py) \
              $(shell find book/_static book/_extra -type f 2>/dev/null)
 
 book: $(BOOK)

@@ -121,9 +121,12 @@ import json  # noqa: E402
 import subprocess  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-# files outside polarsmc/ that a notebook's execution reads or installs from
-INPUTS = ("environment.lock", "pyproject.toml", "_toc.yml")
-INPUT_GLOBS = ("benchmarks/*.json",)
+# what every execution reads or installs besides polarsmc/
+INPUTS = ("environment.lock", "pyproject.toml")
+# project files a notebook may open; one enters a notebook's key when its code names it
+# (09_region reads benchmarks/continuous.json, 15_tables reads _toc.yml), so `make bench`
+# rewriting benchmarks/book.json re-executes nothing
+READ_FILES = ("_toc.yml", "benchmarks/*.json")
 KEYS_FILE = "polarsmc-keys.json"
 
 
@@ -148,28 +151,36 @@ def package_files(root=ROOT):
     -------
     list of pathlib.Path
         Every file git tracks under ``polarsmc/`` (outside a git checkout, every
-        ``*.py`` there), the lock, pyproject.toml, _toc.yml and benchmarks/*.json.
+        file there but compiled bytecode), environment.lock and pyproject.toml.
     """
     root = Path(root)
     tracked = _git(root, "ls-files", "-z", "polarsmc")
     if tracked is None:
-        files = sorted(root.glob("polarsmc/**/*.py"))
+        files = [f for f in root.glob("polarsmc/**/*")
+                 if "__pycache__" not in f.parts]
     else:
         files = [root / p for p in tracked.split("\0") if p]
     files += [root / p for p in INPUTS]
-    for pattern in INPUT_GLOBS:
-        files += sorted(root.glob(pattern))
     return sorted({f for f in files if f.is_file()})
 
 
-def package_key(root=ROOT) -> str:
-    """SHA-256 of the package's sources and the other inputs (`package_files`)."""
-    root = Path(root)
+def _digest(root, files) -> str:
     h = hashlib.sha256()
-    for f in package_files(root):
+    for f in files:
         h.update(f.relative_to(root).as_posix().encode() + b"\0")
         h.update(hashlib.sha256(f.read_bytes()).digest())
     return h.hexdigest()
+
+
+def package_key(root=ROOT) -> str:
+    """SHA-256 of the package's sources, the lock and pyproject.toml (`package_files`)."""
+    return _digest(Path(root), package_files(root))
+
+
+def _code(data) -> list:
+    return [{"source": "".join(c["source"]) if isinstance(c["source"], list)
+             else c["source"], "metadata": c.get("metadata", {})}
+            for c in data["cells"] if c["cell_type"] == "code"]
 
 
 def code_key(notebook) -> str:
@@ -178,16 +189,13 @@ def code_key(notebook) -> str:
     Markdown and raw cells, outputs and execution counts do not enter it.
     """
     data = json.loads(Path(notebook).read_text(encoding="utf-8"))
-    cells = [{"source": "".join(c["source"]) if isinstance(c["source"], list)
-              else c["source"], "metadata": c.get("metadata", {})}
-             for c in data["cells"] if c["cell_type"] == "code"]
     kernel = data.get("metadata", {}).get("kernelspec", {})
-    text = json.dumps({"kernelspec": kernel, "cells": cells}, sort_keys=True)
+    text = json.dumps({"kernelspec": kernel, "cells": _code(data)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 def notebook_keys(notebooks, root=ROOT) -> dict:
-    """Each notebook's cache key: its code, the package and, if it prints it, the commit.
+    """Each notebook's cache key: its code, the package and the project files it reads.
 
     Parameters
     ----------
@@ -200,9 +208,10 @@ def notebook_keys(notebooks, root=ROOT) -> dict:
     -------
     dict
         ``{path relative to root: hex key}``; a key changes when a file of
-        `package_files` or a code cell of that notebook changes, and not when a
-        markdown cell does.  A notebook that prints the source state
-        (``source_state(``) also keys on the commit and the working tree's status.
+        `package_files` or a code cell of that notebook changes, or a file of
+        `READ_FILES` its code names, and not when a markdown cell does.  A notebook
+        that prints the source state (``source_state(``) also keys on the commit and
+        the working tree's status.
 
     Examples
     --------
@@ -212,11 +221,16 @@ def notebook_keys(notebooks, root=ROOT) -> dict:
     """
     root = Path(root)
     shared = package_key(root)
+    readable = sorted({f for pattern in READ_FILES for f in root.glob(pattern)
+                       if f.is_file()})
     keys = {}
     for nb in notebooks:
         path = Path(nb) if Path(nb).is_absolute() else root / nb
-        parts = [shared, code_key(path)]
-        if "source_state(" in path.read_text(encoding="utf-8"):
+        code = "\n".join(c["source"] for c in
+                         _code(json.loads(path.read_text(encoding="utf-8"))))
+        read = [f for f in readable if f.name in code]
+        parts = [shared, code_key(path), _digest(root, read)]
+        if "source_state(" in code:
             parts += [_git(root, "rev-parse", "HEAD") or "",
                       _git(root, "status", "--porcelain") or ""]
         keys[path.relative_to(root).as_posix()] = \
