@@ -56,6 +56,12 @@ pdf: venv
 # once printed under two workers came from the tests' own cached functions, compiled into
 # polarsmc's cache and then checked by unpickling them; that cache now holds and reads
 # only polarsmc's functions, each file checked by its SHA-256 (polarsmc/_numba_cache.py).
+# The reproducibility check stays nbval's strict comparison of every notebook (a second
+# execution in a fresh kernel must print every number as the build did); it costs one
+# more execution of the book, so it runs once per notebook key: conftest.py skips a
+# notebook whose key _build/reproduced.json says it has already passed
+# (POLARSMC_REPRODUCE=all make test compares all).  A second jupyter-cache run compared by
+# hand would cost the same execution and lose nbval's per-cell report.
 XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
 	$(BIN)/python -m pytest $(XDIST)

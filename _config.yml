@@ -7,9 +7,10 @@ only_build_toc_files: true
 exclude_patterns: [_build, .venv, "**.ipynb_checkpoints", polarsmc, tests, benchmarks, README.md]
 
 execute:
-  # cache: `make book` wipes the cache, executes the notebooks into it in parallel and
-  # then builds; run on its own, a build reuses that cache (e.g. `make pdf` after
-  # `make book` shows the same numbers), so always build through make
+  # cache: `make book` first drops from the cache each notebook whose key (its code, the
+  # package's sources, the lock: book/_ext/downloads.py) changed, executes those into it
+  # two at a time and then builds; run on its own, a build reuses that cache (e.g.
+  # `make pdf` after `make book` shows the same numbers), so always build through make
   execute_notebooks: cache
   cache: _build/.jupyter_cache
   timeout: 600

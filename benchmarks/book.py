@@ -1,41 +1,123 @@
-"""Time the book (`make bench`): a clean `make book` and nbval's comparison.
+"""Time the book (`make bench`): where the build's time goes.
 
-nbval re-runs the notebooks the build executed (_build/jupyter_execute/book) and compares
-their outputs, as `make test` does.  Targets: the whole book from a clean _build in
-<= 180 s (issue #7); nbval in <= 180 s (no more than the build's own execution).
-Prints the figures and writes them to benchmarks/book.json.
+1. A clean `make book` (the venv kept), and then the reproducibility check `make test`
+   adds, nbval's second execution and comparison of every notebook on both cores.
+2. Per notebook: the seconds jupyter-cache recorded for its execution in that build
+   (each cache record's ``execution_seconds``; `jcache cache -p _build/.jupyter_cache
+   list` names them).
+3. Per cell, for the slowest notebooks: each is executed once more by nbclient with
+   ``record_timing`` on, and a cell's time is its ``shell.execute_reply`` less its
+   ``iopub.execute_input`` timestamp (the kernel's own work, not the queueing).
+
+Prints the tables and writes them to benchmarks/book.json.  Targets (issue 21): the book
+from a clean _build in <= 180 s.  Options: --reuse reads the current build's cache
+instead of building afresh (no build or nbval timing); --cells N times the cells of the
+N slowest notebooks (default 3); --no-nbval skips the reproducibility check's timing.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
 import shutil
 import subprocess
 import sys
 import time
+from datetime import datetime
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "book.json"
+CACHE = ROOT / "_build" / ".jupyter_cache"
 
 
-def timed(cmd):
+def timed(cmd, env=None):
     t0 = time.perf_counter()
-    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL, env=env)
     return time.perf_counter() - t0
 
 
-def main() -> int:
-    shutil.rmtree(ROOT / "_build", ignore_errors=True)
-    # what a reader runs: the notebooks executed two at a time, then the build (Makefile)
-    build = timed(["make", "book"])
-    # serially, as `make test` runs it (the Makefile's XDIST is empty by default)
-    nbval = timed([sys.executable, "-m", "pytest", "-q", "_build/jupyter_execute/book"])
-    figures = {"book_clean_build_s": round(build, 1), "nbval_book_s": round(nbval, 1),
-               "targets": {"book_clean_build_s": 180, "nbval_book_s": 180}}
-    figures["all_targets_met"] = build <= 180 and nbval <= 180
-    for k, v in figures.items():
-        print(f"{k:24s} {v}")
+def notebook_seconds() -> dict:
+    """``{notebook: seconds}`` of the executions the book's jupyter-cache recorded."""
+    from jupyter_cache import get_cache
+
+    cache = get_cache(CACHE)
+    seconds = {Path(r.uri).relative_to(ROOT).as_posix():
+               round((r.data or {}).get("execution_seconds", float("nan")), 1)
+               for r in cache.list_cache_records() if Path(r.uri).is_relative_to(ROOT)}
+    return dict(sorted(seconds.items(), key=lambda kv: -kv[1]))
+
+
+def _stamp(text):
+    return datetime.fromisoformat(text.replace("Z", "+00:00"))
+
+
+def cell_seconds(notebook) -> list:
+    """Execute a notebook with nbclient's timing records; one row per code cell."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    path = ROOT / notebook
+    nb = nbformat.read(path, as_version=4)
+    NotebookClient(nb, timeout=900, kernel_name="python3", record_timing=True,
+                   resources={"metadata": {"path": str(path.parent)}}).execute()
+    rows = []
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        md = cell.metadata.get("execution", {})
+        start = md.get("iopub.execute_input") or md.get("shell.execute_reply.started")
+        if start is None or "shell.execute_reply" not in md:
+            continue
+        first = next((ln for ln in cell.source.splitlines()
+                      if ln.strip() and not ln.startswith("#")), "")
+        rows.append({"notebook": notebook, "cell": i,
+                     "seconds": round((_stamp(md["shell.execute_reply"])
+                                       - _stamp(start)).total_seconds(), 2),
+                     "first_line": first[:60]})
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--no-nbval", action="store_true")
+    ap.add_argument("--cells", type=int, default=3)
+    args = ap.parse_args(argv)
+    figures = {"reused_build": args.reuse}
+    figures["load_average_at_start"] = [round(x, 2) for x in os.getloadavg()]
+    figures["cpus"] = os.cpu_count()
+    if not args.reuse:
+        shutil.rmtree(ROOT / "_build", ignore_errors=True)
+        figures["book_clean_build_s"] = round(timed(["make", "book"]), 1)
+    if not args.no_nbval:
+        env = dict(os.environ, POLARSMC_REPRODUCE="all")
+        figures["nbval_reproduction_s"] = round(timed(
+            [sys.executable, "-m", "pytest", "-q", "-n", "2", "--dist", "loadfile",
+             "_build/jupyter_execute/book"], env=env), 1)
+    per_nb = notebook_seconds()
+    figures["notebook_execution_s"] = per_nb
+    figures["notebook_execution_total_s"] = round(sum(per_nb.values()), 1)
+    print(f"{'notebook':32s} {'s':>7s}")
+    for nb, s in per_nb.items():
+        print(f"{nb:32s} {s:7.1f}")
+    print(f"{'total (two run at a time)':32s} {figures['notebook_execution_total_s']:7.1f}")
+    cells = []
+    for nb in list(per_nb)[:args.cells]:
+        cells += cell_seconds(nb)
+    cells.sort(key=lambda r: -r["seconds"])
+    if cells:
+        figures["slowest_cells"] = cells[:10]
+        figures["cells_of"] = list(per_nb)[:args.cells]
+        print(f"\n{'notebook':28s} {'cell':>4s} {'s':>7s}  first line")
+        for r in cells[:10]:
+            print(f"{r['notebook']:28s} {r['cell']:4d} {r['seconds']:7.2f}  {r['first_line']}")
+    figures["load_average_at_end"] = [round(x, 2) for x in os.getloadavg()]
+    figures["targets"] = {"book_clean_build_s": 180}
+    if "book_clean_build_s" in figures:
+        figures["all_targets_met"] = figures["book_clean_build_s"] <= 180
     OUT.write_text(json.dumps(figures, indent=2) + "\n")
     print(f"written to {OUT}")
     return 0
