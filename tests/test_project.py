@@ -314,3 +314,20 @@ def test_make_test_after_make_book_executes_no_notebook_again():
         plan = _make_dry_run(newer)
         assert "downloads.py prepare" in plan and "jcache" in plan and \
             "jupyter-book build" in plan, (newer, plan)
+
+
+def test_a_project_file_enters_the_key_of_the_notebooks_that_name_it(tmp_path):
+    dl = _downloads()
+    notebooks = _tiny_repo(tmp_path, code="import json  # data.json")
+    (tmp_path / "benchmarks").mkdir()
+    (tmp_path / "benchmarks" / "data.json").write_text("{}\n")
+    (tmp_path / "benchmarks" / "book.json").write_text("{}\n")
+    first = dl.notebook_keys(notebooks, tmp_path)
+    (tmp_path / "benchmarks" / "book.json").write_text('{"s": 1}\n')   # named by none
+    assert dl.notebook_keys(notebooks, tmp_path) == first
+    (tmp_path / "benchmarks" / "data.json").write_text('{"s": 1}\n')
+    assert all(dl.notebook_keys(notebooks, tmp_path)[nb] != first[nb] for nb in notebooks)
+    _tiny_repo(tmp_path, code="import json")               # the code no longer names it
+    plain = dl.notebook_keys(notebooks, tmp_path)
+    (tmp_path / "benchmarks" / "data.json").write_text('{"s": 2}\n')
+    assert dl.notebook_keys(notebooks, tmp_path) == plain
