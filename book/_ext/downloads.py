@@ -8,9 +8,15 @@ theme's download menu pointing there (a relative link: the book works from disk 
 server, offline).  The source stays in the menu, named as such.  A notebook whose
 executed copy is missing is a warning (an error under -W); tests/test_browser.py follows
 every page's link and reads the notebook it gets.
+
+It also keys the jupyter-cache those executed notebooks come from (`notebook_keys`,
+`prepare_cache`, run by `make book`; see the section at the end).
 """
 
+import hashlib
+import json
 import shutil
+import subprocess
 from pathlib import Path
 
 from sphinx.util import logging
@@ -115,10 +121,6 @@ def setup(app):
 # package changed, one when only its code did) and keeps the others; a markdown cell is
 # not part of any key.  CLI: python book/_ext/downloads.py prepare CACHE NOTEBOOK...
 #                            python book/_ext/downloads.py keys NOTEBOOK...
-
-import hashlib  # noqa: E402
-import json  # noqa: E402
-import subprocess  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 # what every execution reads or installs besides polarsmc/
