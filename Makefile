@@ -25,7 +25,9 @@ $(STAMP): environment.lock pyproject.toml
 # outputs.  `prepare` drops the cached run of each notebook whose key differs from the
 # one the cache holds (all of them when the package changed; none when only prose did),
 # then the outdated notebooks run two at a time (one per core) and the build reads the
-# cache.  So `make test` after `make book` executes nothing again for the book.
+# cache.  So `make test` after `make book` executes nothing again for the book.  (git's
+# index is a prerequisite: after a commit, 16_environment, which prints the commit and
+# the tree's state, is executed again, alone.)
 NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n 's|^ *- file: *||p' _toc.yml)))
 CACHE     := _build/.jupyter_cache
 BOOK      := _build/book.keys
@@ -33,7 +35,8 @@ PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polars
 BOOK_SRC  := $(NOTEBOOKS) $(PACKAGE) environment.lock pyproject.toml _toc.yml _config.yml \
              $(filter-out benchmarks/book.json,$(wildcard benchmarks/*.json)) \
              $(wildcard book/*.md book/*.bib book/_ext/*.py) \
-             $(shell find book/_static book/_extra -type f 2>/dev/null)
+             $(shell find book/_static book/_extra -type f 2>/dev/null) \
+             $(wildcard $(shell git rev-parse --git-path index 2>/dev/null))
 
 book: $(BOOK)
 

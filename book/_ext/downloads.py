@@ -134,8 +134,10 @@ KEYS_FILE = "polarsmc-keys.json"
 
 def _git(root, *args):
     try:
-        done = subprocess.run(["git", *args], cwd=root, capture_output=True, text=True,
-                              check=True)
+        # --no-optional-locks: reading the status must not rewrite the index, which
+        # the Makefile watches
+        done = subprocess.run(["git", "--no-optional-locks", *args], cwd=root,
+                              capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError):
         return None
     return done.stdout
