@@ -17,17 +17,37 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $(STAMP)
 
-# The notebooks run two at a time (one per core) into a fresh jupyter-cache, which the
-# build then reads; the cache is wiped first, so it never serves outputs of an older
-# package (it keys on the notebooks' code only).
+# `make book` is a file target, _build/book.keys: it runs again only when a file it reads
+# is newer, and then executes only the notebooks whose key changed.  A notebook's key is a
+# SHA-256 of its code cells, every tracked file under polarsmc/, environment.lock,
+# pyproject.toml and the project files its code names (book/_ext/downloads.py);
+# jupyter-cache alone matches on the code cells, so it would serve an older package's
+# outputs.  `prepare` drops the cached run of each notebook whose key differs from the
+# one the cache holds (all of them when the package changed; none when only prose did),
+# then the outdated notebooks run two at a time (one per core) and the build reads the
+# cache.  So `make test` after `make book` executes nothing again for the book.  (git's
+# index is a prerequisite: after a commit, 16_environment, which prints the commit and
+# the tree's state, is executed again, alone.)
 NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n 's|^ *- file: *||p' _toc.yml)))
 CACHE     := _build/.jupyter_cache
+BOOK      := _build/book.keys
+PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polarsmc -type f))
+BOOK_SRC  := $(NOTEBOOKS) $(PACKAGE) environment.lock pyproject.toml _toc.yml _config.yml \
+             $(filter-out benchmarks/book.json,$(wildcard benchmarks/*.json)) \
+             $(wildcard book/*.md book/*.bib book/_ext/*.py) \
+             $(shell find book/_static book/_extra -type f 2>/dev/null) \
+             $(wildcard $(shell git rev-parse --git-path index 2>/dev/null))
 
-book: venv
-	rm -rf _build/html _build/.doctrees _build/jupyter_execute $(CACHE)
+book: $(BOOK)
+
+$(BOOK): $(STAMP) $(BOOK_SRC)
+	rm -f $(BOOK)
+	$(BIN)/python book/_ext/downloads.py prepare $(CACHE) $(NOTEBOOKS)
 	printf 'y\n' | $(BIN)/jcache notebook -p $(CACHE) add $(NOTEBOOKS) >/dev/null
 	$(BIN)/jcache project -p $(CACHE) execute --executor local-parallel --timeout 600
+	rm -rf _build/html _build/.doctrees _build/jupyter_execute
 	$(BIN)/jupyter-book build . --path-output . -W -n --keep-going
+	cp $(CACHE)/polarsmc-keys.json $(BOOK)
 
 # the whole book as one PDF, printed offline by Debian's chromium: _build/pdf/polarsmc.pdf
 # (after `make book` it reuses that build's executed notebooks; see book/_ext/pdf.py)
@@ -39,8 +59,14 @@ pdf: venv
 # once printed under two workers came from the tests' own cached functions, compiled into
 # polarsmc's cache and then checked by unpickling them; that cache now holds and reads
 # only polarsmc's functions, each file checked by its SHA-256 (polarsmc/_numba_cache.py).
+# The reproducibility check stays nbval's strict comparison of every notebook (a second
+# execution in a fresh kernel must print every number as the build did); it costs one
+# more execution of the book, so it runs once per notebook key: conftest.py skips a
+# notebook whose key _build/reproduced.json says it has already passed
+# (POLARSMC_REPRODUCE=all make test compares all).  A second jupyter-cache run compared by
+# hand would cost the same execution and lose nbval's per-cell report.
 XDIST ?= -n 2 --dist loadfile
-test: book
+test: $(BOOK)
 	$(BIN)/python -m pytest $(XDIST)
 
 bench: venv
