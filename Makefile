@@ -58,7 +58,7 @@ pdf: venv
 # cells in order in one kernel); XDIST= runs it serially.  The warning a notebook's import
 # once printed under two workers came from the tests' own cached functions, compiled into
 # polarsmc's cache and then checked by unpickling them; that cache now holds and reads
-# only polarsmc's functions, each file checked by its SHA-256 (polarsmc/_numba_cache.py).
+# only polarsmc's functions, each file checked by its SHA-256 (polarsmc/base/numba_cache.py).
 # The reproducibility check stays nbval's strict comparison of every notebook (a second
 # execution in a fresh kernel must print every number as the build did); it costs one
 # more execution of the book, so it runs once per notebook key: conftest.py skips a
