@@ -583,6 +583,21 @@ def ledger_table(claims: list[Claim]) -> str:
     rows = ["| claim | verdict | checks (✓ true, ✗ false) | evidence |",
             "|---|---|---|---|"]
     for c in claims:
-        checks = "<br>".join(f"{'✓' if ok else '✗'} {name}" for name, ok in c.checks.items())
-        rows.append(f"| {c.claim} | {c.verdict} | {checks} | {{ref}}`{c.section}` |")
+        checks = "<br>".join(f"{'✓' if ok else '✗'} {_cell(name)}"
+                             for name, ok in c.checks.items())
+        rows.append(f"| {_cell(c.claim)} | {_cell(c.verdict)} | {checks} "
+                    f"| {{ref}}`{c.section}` |")
     return "\n".join(rows)
+
+
+def _cell(text: str) -> str:
+    r"""``text`` made safe for a cell of a Markdown table, where a ``|`` ends the cell
+    even inside math: in math (between ``$`` signs) it becomes ``\vert``, the same
+    symbol, and in prose it is escaped.
+
+    >>> print(_cell("final $|\\theta_e| < 1$ rad | or not"))
+    final $\vert \theta_e\vert  < 1$ rad \| or not
+    """
+    parts = text.split("$")
+    return "$".join(part.replace("|", "\\vert ") if i % 2 else part.replace("|", "\\|")
+                    for i, part in enumerate(parts))
