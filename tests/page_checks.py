@@ -381,5 +381,5 @@ def wide_blocks(measures: Iterable[dict], slack: int = 1) -> list[str]:
             longest = max(m["text"].splitlines() or [""], key=len)
             problems.append(f"block {m['scrollWidth'] - m['clientWidth']} px wider than "
                             f"its column ({m['clientWidth']} px): longest line "
-                            f"{_squash(longest, 60)}")
+                            f"{_squash(longest, 120)}")
     return problems

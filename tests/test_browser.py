@@ -1,9 +1,13 @@
 """Open every page of the built book in headless Chromium (Debian's) and check it.
 
 Fails on a console error, a failed request, any request to a host other than loopback, a
-MathJax error or untypeset math, and an image that did not load.  Every notebook page must
-offer its executed notebook in the download menu: the test follows the link and reads a
-notebook with outputs, served from loopback.  Outside CI the test skips (saying so) when
+MathJax error or untypeset math, and an image that did not load.  It also reads each page
+as a reader sees it (tests/page_checks.py, whose rules tests/test_page_checks.py tests
+without a browser) and fails on TeX left raw in the text, a table row split by math, a
+link that leads nowhere, a figure without a caption or description, and a code or output
+block wider than the column; :data:`KNOWN` lists the few it tolerates, each with why.
+Every notebook page must offer its executed notebook in the download menu: the test
+follows the link and reads a notebook with outputs, served from loopback.  Outside CI the test skips (saying so) when
 chromium or the built book is missing; with POLARSMC_REQUIRE_BROWSER=1 (set by .ci/run) it
 fails instead.  POLARSMC_BOOK_HTML points it at another build (default _build/html).
 """
@@ -17,6 +21,8 @@ from pathlib import Path
 from urllib.parse import urljoin, urlparse
 
 import pytest
+
+import page_checks
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = Path(os.environ.get("POLARSMC_BOOK_HTML", ROOT / "_build" / "html"))
@@ -175,3 +181,136 @@ def test_notebook_pages_offer_the_executed_notebook(page, server, browser):
         assert _with_outputs(nb) > _with_outputs(raw), f"{page}: executed has no outputs"
     finally:
         ctx.close()
+
+
+#: The window the reader's column is measured in: a laptop screen, where the theme shows
+#: the navigation beside the text.
+VIEWPORT = {"width": 1366, "height": 768}
+
+#: Problems the page checks find that this book tolerates for now, as (page, a piece of
+#: the problem's text) -> why.  Each lies in a notebook's code, outside the pages this
+#: test's author could edit; each is one line of output or one figure to fix there.  An
+#: entry that matches nothing fails the test, so the list cannot outlive its reason.
+KNOWN: dict[tuple[str, str], str] = {
+    # lines that notebooks print longer than the column (about 86 characters fit at
+    # 1366 px); the fix is to break the print() in two, in that notebook's code
+    ("book/04_theorem1.html", "'exact reading stops in scenarios"):
+        "04's comparison of the readings prints 97 characters",
+    ("book/04_theorem1.html", "'(28) holds on"):
+        "04's Lyapunov check prints 117 characters",
+    ("book/04_theorem1.html", "'kinematic, f = 0: V rises"):
+        "04's Lyapunov shares print 107 characters",
+    ("book/08_beyond.html", "'the polar controller tolerates"):
+        "08's model-error sweep prints 97 characters",
+    ("book/09_region.html", "'1000 runs: continuous"):
+        "09's timing of the two systems prints 109 characters",
+    ("book/09_region.html", "converge with the bound at"):
+        "09's divergence-bound check prints 91 characters",
+    ("book/16_environment.html", "'built from commit"):
+        "16's provenance line: a 40-digit hash and the tree's state (94 when dirty)",
+    ("book/16_environment.html", "numba threads, numpy"):
+        "16's platform line, as long as the machine's platform string (91 here)",
+    # a figure with no title, caption or text after it
+    ("book/13_repaired.html", "'alpha = np.linspace(-np.pi, np.pi, 1441)'"):
+        "13's determinant figure: give its cell a myst-nb figure caption",
+}
+#: Of :data:`KNOWN`, the entries whose problem depends on the machine that builds the
+#: book or the state of its tree (a clean tree's line is shorter), so that their absence
+#: is not staleness.
+MACHINE_DEPENDENT = {("book/16_environment.html", "numba threads, numpy"),
+                     ("book/16_environment.html", "'built from commit")}
+
+#: Opens what the reader can open (hidden inputs, dropdowns) so that it is measured too.
+_EXPAND = """() => {
+    document.querySelectorAll('details').forEach(d => { d.open = true; });
+    document.querySelectorAll('.toggle-hidden')
+        .forEach(e => e.classList.remove('toggle-hidden'));
+}"""
+_MEASURE = """() => Array.from(document.querySelectorAll('article pre'))
+    .filter(p => p.offsetParent !== null)
+    .map(p => ({scrollWidth: p.scrollWidth, clientWidth: p.clientWidth, text: p.innerText}))"""
+
+
+def _read_built(path):
+    """The built book's file at ``path`` (text for HTML, "" otherwise), or None."""
+    file = (HTML / path).resolve()
+    if HTML.resolve() not in file.parents or not file.is_file():
+        return None
+    return file.read_text(errors="replace") if file.suffix == ".html" else ""
+
+
+def _notebook_code(page):
+    """The code of the page's notebook, cells joined as page_checks.titling_functions
+    expects (empty for a page that is not a notebook)."""
+    source = _source_of(page) if page.startswith("book/") else None
+    if source is None or source.suffix != ".ipynb":
+        return ""
+    import nbformat
+
+    nb = nbformat.read(source, as_version=4)
+    return "\n\n# %%\n".join(c.source for c in nb.cells if c.cell_type == "code")
+
+
+def reader_problems(page, html, measures):
+    """Every page check's problems on ``page``: check name -> list of problems."""
+    return {
+        "raw TeX": page_checks.raw_tex(html),
+        "tables": page_checks.table_problems(html),
+        "dead links": page_checks.dead_links(html, page, _read_built),
+        "figures": page_checks.uncaptioned_figures(
+            html, page_checks.titling_functions(_notebook_code(page))),
+        "wide blocks": page_checks.wide_blocks(measures),
+    }
+
+
+def _known(page, problem):
+    return next((k for k in KNOWN if k[0] == page and k[1] in problem), None)
+
+
+@pytest.mark.parametrize("page", PAGES or ["(none)"])
+def test_page_reads_cleanly(page, server, browser):
+    _need(page != "(none)", "book not built")
+    ctx = browser.new_context(viewport=VIEWPORT)
+    pg = ctx.new_page()
+    try:
+        pg.goto(f"{server}/{page}", wait_until="networkidle")
+        if pg.evaluate("() => document.querySelector('.math') !== null"):
+            pg.wait_for_function("() => window.MathJax && MathJax.startup "
+                                 "&& MathJax.startup.promise", timeout=15000)
+            pg.evaluate("() => MathJax.startup.promise")
+        pg.evaluate(_EXPAND)
+        measures = pg.evaluate(_MEASURE)
+        html = pg.content()
+        shown = urlparse(pg.url).path.lstrip("/")    # index.html redirects to book/
+    finally:
+        ctx.close()
+    found = reader_problems(shown, html, measures)
+    used = {_known(shown, p) for probs in found.values() for p in probs}
+    stale = [k for k in KNOWN if k[0] == shown and k not in used | MACHINE_DEPENDENT]
+    report = []
+    for check, problems in found.items():
+        problems = [p for p in problems if _known(shown, p) is None]
+        if problems:
+            report.append(f"{check} ({len(problems)}):\n  " + "\n  ".join(problems))
+    report += [f"KNOWN entry {k} matches nothing on the page" for k in stale]
+    assert not report, f"{shown}:\n" + "\n".join(report)
+
+
+def test_glued_tables_keep_their_columns():
+    """The Markdown that notebooks glue into pages (the ledger) has no row that a ``|``
+    inside math splits: the parser would drop the extra cells without a word."""
+    executed = sorted((ROOT / "_build" / "jupyter_execute" / "book").glob("*.ipynb"))
+    _need(bool(executed), "book not built: run `make book` first")
+    import nbformat
+
+    problems, tables = [], 0
+    for path in executed:
+        for cell in nbformat.read(path, as_version=4).cells:
+            for out in cell.get("outputs", []):
+                # a glue(..., display=False) output keeps its bundle under a prefix
+                md = "".join(v for k, v in out.get("data", {}).items()
+                             if k.endswith("text/markdown"))
+                tables += "|---" in md
+                problems += [f"{path.name}: {p}" for p in page_checks.split_markdown_rows(md)]
+    assert tables, "no glued Markdown table found: is the ledger still glued?"
+    assert not problems, "\n".join(problems)
