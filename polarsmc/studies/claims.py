@@ -427,7 +427,7 @@ def _remark3(six, S):
                      "$|\\phi_c - \\theta_c| = \\pi/2$", margin < REMARK3_MARGIN),
         converge=("all six converge", (S.status == "ok").all()))
     return _claim("remark3", "Remark 3: no constraint on $|\\phi_c - \\theta_c|$ as in "
-                  "{cite:t}`yang1999`", "scenarios-remark3", checks,
+                  "{cite:t}`yang1999`", "intro-remark3", checks,
                   {"smallest | |phi_c - theta_c| - pi/2 | (rad)": margin})
 
 
