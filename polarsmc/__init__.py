@@ -8,7 +8,6 @@ coordinates, as a tested package.
 """
 
 import os as _os
-import signal as _signal
 import sys as _sys
 
 
@@ -35,17 +34,37 @@ def _is_cli_process() -> bool:
         or bool(_sys.argv) and _os.path.basename(_sys.argv[0]) == "polarsmc")
 
 
+def _end_process(status: int):
+    """End the command line's process with ``status`` now, after the exit handlers.
+
+    Not ``SystemExit``: once a KeyboardInterrupt has passed through some C-level frames
+    (numba's import, compiled code), CPython ends the process by SIGINT (status -2)
+    however the interrupt was handled afterwards (measured: 4 of 40 interrupted runs)."""
+    import atexit
+
+    for stream in (_sys.stdout, _sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):
+            pass
+    atexit._run_exitfuncs()
+    _os._exit(status)
+
+
 def _starting_up(status: int, what: str):
     try:
         print(f"polarsmc: {what} while starting; nothing was written", file=_sys.stderr)
     except OSError:
         pass
-    raise SystemExit(status)
+    _end_process(status)
 
 
-if _is_cli_process():                   # cli.main installs its own handler later
-    _signal.signal(_signal.SIGTERM, lambda *_: _starting_up(143, "terminated"))
 try:
+    import signal as _signal
+
+    if _is_cli_process():               # cli.main installs its own handler later
+        _signal.signal(_signal.SIGTERM, lambda *_: _starting_up(143, "terminated"))
     from .base.numba_cache import configure as _configure_cache
 
     CACHE_DIR = _configure_cache()      # before any compiled function is defined

@@ -2,9 +2,11 @@
 
 import sys
 
+from . import _starting_up
+
 try:
     from .outputs.cli import main
 except KeyboardInterrupt:          # interrupted while Python imports numba: nothing written
-    sys.exit(130)
+    _starting_up(130, "interrupted")
 
 sys.exit(main())

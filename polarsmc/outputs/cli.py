@@ -562,6 +562,20 @@ def _died(process) -> str:
     return f"exited with status {code}"
 
 
+def _dead_workers(wait: float) -> list:
+    """The workers that have ended with a non-zero status, waiting up to ``wait`` s for
+    the first (the pool can report itself broken before the dead worker's status is
+    known)."""
+    import time
+
+    deadline = time.monotonic() + wait
+    while True:
+        dead = [p for p in _WORKERS if p.exitcode not in (None, 0)]
+        if dead or time.monotonic() >= deadline:
+            return dead
+        time.sleep(0.01)
+
+
 @contextlib.contextmanager
 def _process_pool(workers: int):
     """A spawn process pool whose workers ignore SIGINT; an exception here (SIGINT,
@@ -575,8 +589,8 @@ def _process_pool(workers: int):
     try:
         yield pool
     except BaseException as exc:
+        dead = _dead_workers(2.0 if isinstance(exc, BrokenProcessPool) else 0.0)
         pool.shutdown(wait=False, cancel_futures=True)
-        dead = [p for p in _WORKERS if p.exitcode not in (None, 0)]
         for p in _WORKERS:
             if p.exitcode is None:
                 p.terminate()
@@ -749,7 +763,12 @@ def main(argv=None) -> int:
         where = f" {exc.filename}" if exc.filename else ""
         return _error(f"error: cannot write{where}: {exc.strerror or exc}", 2)
     except KeyboardInterrupt:
-        return _error("interrupted; no partial output was left", 130)
+        status = _error("interrupted; no partial output was left", 130)
+        if not called:                  # the process is the command line: end it so
+            from .. import _end_process
+
+            _end_process(status)        # (CPython could otherwise end it by SIGINT)
+        return status
     except Terminated:
         return _error("terminated; no partial output was left", 143)
     finally:
