@@ -26,7 +26,7 @@ $(STAMP): environment.lock pyproject.toml
 # one the cache holds (all of them when the package changed; none when only prose did),
 # then the outdated notebooks run two at a time (one per core) and the build reads the
 # cache.  So `make test` after `make book` executes nothing again for the book.  (git's
-# index is a prerequisite: after a commit, 16_environment, which prints the commit and
+# index is a prerequisite: after a commit, 18_environment, which prints the commit and
 # the tree's state, is executed again, alone.)
 NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n 's|^ *- file: *||p' _toc.yml)))
 CACHE     := _build/.jupyter_cache
@@ -43,6 +43,7 @@ book: $(BOOK)
 $(BOOK): $(STAMP) $(BOOK_SRC)
 	rm -f $(BOOK)
 	$(BIN)/python book/_ext/downloads.py prepare $(CACHE) $(NOTEBOOKS)
+	$(BIN)/python -m polarsmc.studies.store prune
 	printf 'y\n' | $(BIN)/jcache notebook -p $(CACHE) add $(NOTEBOOKS) >/dev/null
 	$(BIN)/jcache project -p $(CACHE) execute --executor local-parallel --timeout 600
 	rm -rf _build/html _build/.doctrees _build/jupyter_execute
@@ -65,9 +66,16 @@ pdf: venv
 # notebook whose key _build/reproduced.json says it has already passed
 # (POLARSMC_REPRODUCE=all make test compares all).  A second jupyter-cache run compared by
 # hand would cost the same execution and lose nbval's per-cell report.
+#
+# The heavy studies (maps, long batches, the ledger) live in a results store,
+# _build/results (polarsmc/studies/store.py): the build computes each once, and every
+# chapter that asks the same question reads it.  So that nbval's second execution still
+# computes every number again, make test runs it with POLARSMC_STORE_MODE=verify: each
+# stored study is recomputed once in the new process and must match the stored bytes
+# (tests get a store of their own: conftest.py).
 XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
-	$(BIN)/python -m pytest $(XDIST)
+	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST)
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

@@ -4,6 +4,8 @@ import json
 import os
 from pathlib import Path
 
+import pytest
+
 # nbval compares a re-execution of each notebook the book build executed
 # (_build/jupyter_execute) with the outputs the build stored.  myst-nb keeps what a
 # glue() call displays out of the stored notebook, so those mimetypes are not compared;
@@ -34,6 +36,18 @@ def _read(path):
 
 def _key_of(executed: Path, keys: dict):
     return keys.get(f"book/{executed.name}")
+
+
+@pytest.fixture(autouse=True)
+def _own_results_store(request, tmp_path_factory, monkeypatch):
+    """Tests and doctests get a results store of their own (one per worker): a test may
+    monkeypatch a study's internals, which the store's key cannot see.  Notebooks read
+    the build's store (in verify mode under make test: polarsmc/studies/store.py)."""
+    if type(request.node).__name__ == "IPyNbCell":
+        return
+    if os.environ.get("POLARSMC_STORE", "").lower() != "off":
+        monkeypatch.setenv("POLARSMC_STORE", str(tmp_path_factory.getbasetemp() / "results"))
+    monkeypatch.delenv("POLARSMC_STORE_MODE", raising=False)
 
 
 _OUTCOMES = {}      # executed notebook -> every one of its cells passed (this session)

@@ -30,6 +30,7 @@ from ..sim.params import Disturbance, Options, Switching
 from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario, scenario5_toward_origin, scenarios
 from ..sim.simulate import simulate
+from .store import stored
 
 __all__ = ["Claim", "Checks", "RULES", "ledger", "ledger_table"]
 
@@ -544,6 +545,7 @@ def _disturbances():
                   "beyond-disturbances", checks, met)
 
 
+@stored("ledger")
 def ledger(seed: int = 0) -> list[Claim]:
     """Check every claim; returns the ledger's lines in the book's order.
 

@@ -1,3 +1,4 @@
+
 """Studies built on :func:`~polarsmc.sim.simulate.simulate`: the book's evidence as tested
 functions.
 
@@ -26,6 +27,7 @@ from ..sim.params import Disturbance, Options, ParameterError
 from ..model.reference import Posture
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
+from .store import stored
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
            "initial_posture_study", "sweep", "verdict", "determinant_along", "g_along",
@@ -315,6 +317,7 @@ def lyapunov_rises(result, run: int = 0, *, outside: float = 0.0) -> dict:
             "decades": decades}
 
 
+@stored("stays_bounded")
 def stays_bounded(options: Options, disturbance: Disturbance, *, horizon: float = 120.0,
                   split: float = 30.0, seed=0) -> dict:
     """Remark 2's boundedness over a whole run: for each of the six scenarios run to

@@ -28,6 +28,7 @@ from ..sim.params import Actuators, Disturbance, Gains, Options
 from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
+from .store import stored
 
 __all__ = ["MapSpec", "MAPS", "map_cases", "region_map", "map_verdict"]
 
@@ -125,6 +126,7 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
     return determinant(lg.k0, s_theta, g2, lg.w_theta)
 
 
+@stored("region_map", ignore=("executor", "progress"))
 def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | None = None,
                gains: Gains | None = None, tolerance: Tolerance = CONVERGED, seed=0,
                executor=None, chunk: int = 2000, cells=None, progress=None,

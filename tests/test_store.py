@@ -1,0 +1,180 @@
+"""The results store (polarsmc.studies.store): computed once, recomputed when anything
+it depends on changes, never served damaged, and checked in verify mode."""
+
+import json
+import multiprocessing
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from polarsmc.sim.params import Options
+from polarsmc.studies import store
+
+
+@pytest.fixture
+def where(tmp_path, monkeypatch):
+    monkeypatch.setenv("POLARSMC_STORE", str(tmp_path / "results"))
+    monkeypatch.delenv("POLARSMC_STORE_MODE", raising=False)
+    monkeypatch.setattr(store, "_VERIFIED", set())
+    return tmp_path / "results"
+
+
+def counting(calls):
+    @store.stored("test-counting", ignore=("note",))
+    def study(x, options=Options(), note=None):
+        calls.append(x)
+        return np.arange(3) * x
+    return study
+
+
+def test_the_same_question_is_computed_once(where):
+    calls = []
+    study = counting(calls)
+    first = study(2.0)
+    again = study(2.0, options=Options(), note="ignored")   # defaults filled in: same key
+    assert calls == [2.0]
+    np.testing.assert_array_equal(first, again)
+    assert len(list(where.glob("test-counting-*.pkl"))) == 1
+
+
+def test_another_argument_is_another_question(where):
+    calls = []
+    study = counting(calls)
+    study(2.0)
+    study(2.0 + 1e-12)
+    study(2.0, options=Options(dt=5e-4))
+    assert len(calls) == 3
+
+
+def test_a_change_to_the_package_recomputes(where, monkeypatch):
+    calls = []
+    study = counting(calls)
+    study(1.0)
+    monkeypatch.setattr(store, "package_key", lambda: "another package")
+    study(1.0)
+    assert len(calls) == 2
+
+
+def test_the_package_key_covers_every_package_file():
+    key = store.package_key()
+    assert len(key) == 64
+    # the key reads the files: a store beside a copy of one more file would differ
+    files = [p for p in store.PACKAGE.rglob("*.py") if "__pycache__" not in p.parts]
+    assert Path(store.__file__).resolve() in [p.resolve() for p in files]
+
+
+def test_a_damaged_entry_is_computed_again(where):
+    calls = []
+    study = counting(calls)
+    study(3.0)
+    path, = where.glob("test-counting-*.pkl")
+    blob = bytearray(path.read_bytes())
+    blob[-1] ^= 0xFF
+    path.write_bytes(bytes(blob))
+    np.testing.assert_array_equal(study(3.0), np.arange(3) * 3.0)
+    assert calls == [3.0, 3.0]
+    path.write_bytes(b"not an entry")
+    study(3.0)
+    assert calls == [3.0, 3.0, 3.0]
+
+
+def test_off_computes_every_time(where, monkeypatch):
+    monkeypatch.setenv("POLARSMC_STORE", "off")
+    calls = []
+    study = counting(calls)
+    study(1.0), study(1.0)
+    assert calls == [1.0, 1.0] and not where.exists()
+
+
+def test_verify_recomputes_once_and_catches_a_different_result(where, monkeypatch):
+    state = {"n": 0}
+
+    @store.stored("test-drifting")
+    def drifting(x):
+        state["n"] += 1
+        return x + (state["n"] if state.get("drift") else 0)
+
+    assert drifting(1) == 1
+    monkeypatch.setenv("POLARSMC_STORE_MODE", "verify")
+    assert drifting(1) == 1 and state["n"] == 2       # recomputed and matched
+    assert drifting(1) == 1 and state["n"] == 2       # verified once: now read
+    monkeypatch.setattr(store, "_VERIFIED", set())     # a new process reads the record
+    assert drifting(1) == 1 and state["n"] == 2
+    state["drift"] = True                              # the foil: not reproducible
+    assert drifting(2) == 2 + 3
+    monkeypatch.setattr(store, "_VERIFIED", set())
+    meta, = [p for p in where.glob("test-drifting-*.json")
+             if json.loads(p.read_text()).get("arguments", "").find("2") >= 0]
+    record = json.loads(meta.read_text())
+    record.pop("verified", None)
+    meta.write_text(json.dumps(record))
+    with pytest.raises(store.StoreMismatch, match="test-drifting"):
+        drifting(2)
+
+
+def test_canonical_separates_what_differs_and_refuses_code():
+    c = store.canonical
+    assert c(Options()) == c(Options())
+    assert c(Options()) != c(Options(dt=5e-4))
+    assert c(np.zeros(3)) != c(np.zeros(4)) and c(np.zeros(3)) != c(np.zeros(3, int))
+    assert c({"a": 1, "b": 2}) == c({"b": 2, "a": 1})
+    assert c((1, 2)) != c([1, 2])
+    with pytest.raises(TypeError, match="must be data"):
+        c(lambda: None)
+
+
+def _ask(where, log):
+    os.environ["POLARSMC_STORE"] = where
+
+    @store.stored("test-slow")
+    def slow(x):
+        with open(log, "a") as f:
+            f.write("computed\n")
+        time.sleep(0.5)
+        return x * 2
+    assert slow(21) == 42
+
+
+def test_two_processes_asking_at_once_compute_once(where, tmp_path):
+    log = tmp_path / "log"
+    ctx = multiprocessing.get_context("spawn")
+    procs = [ctx.Process(target=_ask, args=(str(where), str(log))) for _ in range(2)]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(120)
+    assert [p.exitcode for p in procs] == [0, 0]
+    assert log.read_text().splitlines() == ["computed"]
+    assert not list(where.glob(".*tmp"))
+
+
+def test_records_say_who_computed_and_who_read(where):
+    store.label("chapter A")
+    try:
+        calls = []
+        study = counting(calls)
+        study(5.0)
+        store.label("chapter B")
+        study(5.0)
+    finally:
+        store.label("")
+    table = store.records()
+    row = table[table.study == "test-counting"].iloc[0]
+    assert row.computed_by == "chapter A" and "chapter B" in row.read_by
+
+
+def test_prune_deletes_only_another_package_s_entries(where, monkeypatch):
+    calls = []
+    study = counting(calls)
+    study(1.0)
+    monkeypatch.setattr(store, "package_key", lambda: "another package")
+    study(2.0)
+    assert store.prune() == 1                      # the first package's entry
+    study(2.0)
+    assert calls == [1.0, 2.0]                     # the current entry was kept
+    monkeypatch.undo()
+    assert store.prune(where) == 1
