@@ -206,9 +206,9 @@ KNOWN: dict[tuple[str, str], str] = {
         "09's timing of the two systems prints 109 characters",
     ("book/09_region.html", "converge with the bound at"):
         "09's divergence-bound check prints 91 characters",
-    ("book/16_environment.html", "'built from commit"):
+    ("book/18_environment.html", "'built from commit"):
         "16's provenance line: a 40-digit hash and the tree's state (94 when dirty)",
-    ("book/16_environment.html", "numba threads, numpy"):
+    ("book/18_environment.html", "numba threads, numpy"):
         "16's platform line, as long as the machine's platform string (91 here)",
     # a figure with no title, caption or text after it
     ("book/13_repaired.html", "'alpha = np.linspace(-np.pi, np.pi, 1441)'"):
@@ -217,8 +217,8 @@ KNOWN: dict[tuple[str, str], str] = {
 #: Of :data:`KNOWN`, the entries whose problem depends on the machine that builds the
 #: book or the state of its tree (a clean tree's line is shorter), so that their absence
 #: is not staleness.
-MACHINE_DEPENDENT = {("book/16_environment.html", "numba threads, numpy"),
-                     ("book/16_environment.html", "'built from commit")}
+MACHINE_DEPENDENT = {("book/18_environment.html", "numba threads, numpy"),
+                     ("book/18_environment.html", "'built from commit")}
 
 #: Opens what the reader can open (hidden inputs, dropdowns) so that it is measured too.
 _EXPAND = """() => {

@@ -126,7 +126,7 @@ ROOT = Path(__file__).resolve().parents[2]
 # what every execution reads or installs besides polarsmc/
 INPUTS = ("environment.lock", "pyproject.toml")
 # project files a notebook may open; one enters a notebook's key when its code names it
-# (09_region reads benchmarks/continuous.json, 15_tables reads _toc.yml), so `make bench`
+# (09_region reads benchmarks/continuous.json, 17_tables reads _toc.yml), so `make bench`
 # rewriting benchmarks/book.json re-executes nothing
 READ_FILES = ("_toc.yml", "benchmarks/*.json")
 KEYS_FILE = "polarsmc-keys.json"

@@ -30,7 +30,8 @@ from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
 from .store import stored
 
-__all__ = ["MapSpec", "MAPS", "map_cases", "region_map", "map_verdict"]
+__all__ = ["MapSpec", "MAPS", "HEADLINE", "map_cases", "region_map", "headline_map",
+           "map_verdict"]
 
 
 @dataclass(frozen=True)
@@ -192,6 +193,36 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
     table["kind"] = np.where(ok, "converged",
                              np.where(table["status"] == "ok", "not settled", table["status"]))
     return table
+
+
+#: The grid of every law's headline maps: 50 x 50 positions, 8 headings (2 x 10^4 runs).
+HEADLINE = {"n": 50, "headings": 8}
+
+
+def headline_map(name: str, controller: str = "chwa", system: str = "continuous", **kwargs):
+    """The headline map ``name`` of one controller, on the book's shared grid.
+
+    Every chapter that shows a law's map asks this question with the same arguments, so
+    the results store computes each map once per build.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MAPS`.
+    controller : str
+        A controller of the registry (``Options.controller``).
+    system : str
+        ``"continuous"`` or ``"sampled"``.
+    **kwargs
+        Passed to :func:`region_map` (not ``n``, ``headings`` or ``options``).
+
+    Returns
+    -------
+    DataFrame
+        :func:`region_map`'s table, on :data:`HEADLINE`'s grid.
+    """
+    options = Options(system=system, controller=controller)
+    return region_map(name, options=options, **HEADLINE, **kwargs)
 
 
 def map_verdict(table, near: float = 5.0) -> dict:
