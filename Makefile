@@ -1,4 +1,7 @@
 # polarsmc: every target sets itself up from environment.lock.
+# The venv is installed by uv (locked in environment.lock, bootstrapped by pip from the
+# lock's own hashed entry): the same hash-checked wheels as pip installs, in about 25 s
+# instead of pip's 170 s on this 2-core machine (measured; see the commit).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -11,8 +14,11 @@ venv: $(STAMP)
 
 $(STAMP): environment.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	awk '/^uv==/ {p = 1; print; next} p && /^[^ ]/ {p = 0} p' environment.lock > $(VENV)/uv.txt
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps --only-binary :all: \
-	    -r environment.lock
+	    -r $(VENV)/uv.txt
+	$(BIN)/uv pip install --quiet --require-hashes --no-deps --only-binary :all: \
+	    --python $(BIN)/python -r environment.lock
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $(STAMP)
@@ -46,6 +52,7 @@ $(BOOK): $(STAMP) $(BOOK_SRC)
 	$(BIN)/python -m polarsmc.studies.store prune
 	printf 'y\n' | $(BIN)/jcache notebook -p $(CACHE) add $(NOTEBOOKS) >/dev/null
 	$(BIN)/jcache project -p $(CACHE) execute --executor local-parallel --timeout 600
+	$(BIN)/python -m polarsmc.studies.store records _build/results/records.md
 	rm -rf _build/html _build/.doctrees _build/jupyter_execute
 	$(BIN)/jupyter-book build . --path-output . -W -n --keep-going
 	cp $(CACHE)/polarsmc-keys.json $(BOOK)

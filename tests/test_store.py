@@ -178,3 +178,26 @@ def test_prune_deletes_only_another_package_s_entries(where, monkeypatch):
     assert calls == [1.0, 2.0]                     # the current entry was kept
     monkeypatch.undo()
     assert store.prune(where) == 1
+
+
+def test_the_records_page_lists_each_study_once(where, tmp_path):
+    calls = []
+    study = counting(calls)
+    store.label("09_region")
+    try:
+        study(1.0)
+        store.label("01_introduction")
+        study(1.0)
+    finally:
+        store.label("")
+    out = tmp_path / "records.md"
+    assert store.main(["records", str(out)]) == 0
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("| study |")
+    rows = [l for l in lines[2:] if "test-counting" in l]
+    assert len(rows) == 1 and "09_region" in rows[0] and "01_introduction" in rows[0]
+    assert store.main(["bogus"]) == 2
+
+
+def test_an_empty_store_says_so(where):
+    assert "holds nothing" in store.records_markdown(where)

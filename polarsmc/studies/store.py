@@ -47,7 +47,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["stored", "canonical", "directory", "package_key", "records", "label", "prune",
-           "StoreMismatch"]
+           "records_markdown", "StoreMismatch"]
 
 PACKAGE = Path(__file__).resolve().parents[1]
 ROOT = PACKAGE.parent
@@ -368,9 +368,47 @@ def prune(where: Path | None = None) -> int:
     return gone
 
 
-if __name__ == "__main__":       # python -m polarsmc.studies.store prune
+def records_markdown(where: Path | None = None) -> str:
+    """:func:`records` as a Markdown table, for the book's page on its own build.
+
+    Parameters
+    ----------
+    where : Path, optional
+        The store's directory (default :func:`directory`).
+
+    Returns
+    -------
+    str
+        A table with one row per stored study (or a sentence when there is none).
+    """
+    table = records(where)
+    if table.empty:
+        return "The results store holds nothing: no chapter asked for a stored study.\n"
+    lines = ["| study | computed in | seconds | read by |", "|---|---|---:|---|"]
+    for r in table.itertuples():
+        cells = [r.study, r.computed_by, f"{r.seconds:.1f}", r.read_by or "(only there)"]
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    """``python -m polarsmc.studies.store prune`` or ``... records FILE``."""
     import sys
 
-    if sys.argv[1:] != ["prune"]:
-        sys.exit("usage: python -m polarsmc.studies.store prune")
-    print(f"results store: {prune()} outdated entries deleted ({directory()})")
+    args = sys.argv[1:] if argv is None else list(argv)
+    if args == ["prune"]:
+        print(f"results store: {prune()} outdated entries deleted ({directory()})")
+        return 0
+    if len(args) == 2 and args[0] == "records":
+        out = Path(args[1])
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_name(f".{out.name}.tmp")
+        tmp.write_text(records_markdown())
+        os.replace(tmp, out)
+        return 0
+    print("usage: python -m polarsmc.studies.store prune | records FILE", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
