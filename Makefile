@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 EXTRAS := test,book,dev,sweep,control
 
-.PHONY: venv book pdf test bench bench-compare identity lock lab clean
+.PHONY: venv book pdf test bench bench-fresh bench-compare identity lock lab clean
 
 venv: $(STAMP)
 
@@ -39,7 +39,7 @@ CACHE     := _build/.jupyter_cache
 BOOK      := _build/book.keys
 PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polarsmc -type f))
 BOOK_SRC  := $(NOTEBOOKS) $(PACKAGE) environment.lock pyproject.toml _toc.yml _config.yml \
-             $(filter-out benchmarks/book.json,$(wildcard benchmarks/*.json)) \
+             $(filter-out benchmarks/book.json benchmarks/fresh.json,$(wildcard benchmarks/*.json)) \
              $(wildcard book/*.md book/*.bib book/_ext/*.py) \
              $(shell find book/_static book/_extra -type f 2>/dev/null) \
              $(wildcard $(shell git rev-parse --git-path index 2>/dev/null))
@@ -88,6 +88,11 @@ bench: venv
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/continuous.py
 	$(BIN)/python benchmarks/book.py
+
+# the newcomer's two commands timed from a fresh clone of HEAD (about ten minutes;
+# --alone adds make test alone from a second clone): benchmarks/fresh.py
+bench-fresh:
+	$(PYTHON) benchmarks/fresh.py $(ARGS)
 
 # the simulator's speed beside another commit's: make bench-compare REV=HEAD~1
 bench-compare: venv
