@@ -77,9 +77,12 @@ pdf: venv
 # The heavy studies (maps, long batches, the ledger) live in a results store,
 # _build/results (polarsmc/studies/store.py): the build computes each once, and every
 # chapter that asks the same question reads it.  So that nbval's second execution still
-# computes every number again, make test runs it with POLARSMC_STORE_MODE=verify: each
-# stored study is recomputed once in the new process and must match the stored bytes
-# (tests get a store of their own: conftest.py).
+# computes the stored numbers again, make test runs it with POLARSMC_STORE_MODE=verify:
+# each stored study is checked once in the new process, a map by re-running a seeded
+# 2 % of its runs (at least 64), any other study whole, bit for bit (tests get a store
+# of their own: conftest.py).  What this checks that the identity tests do not: the
+# book's own pipeline (its arguments, seeds, ordering and tables) gives the same bytes
+# in a new process; it costs the book's cheap cells once more and 2 % of its maps.
 XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
 	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST)

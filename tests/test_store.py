@@ -201,3 +201,30 @@ def test_the_records_page_lists_each_study_once(where, tmp_path):
 
 def test_an_empty_store_says_so(where):
     assert "holds nothing" in store.records_markdown(where)
+
+
+def test_verify_checks_a_stored_map_by_a_sample_and_catches_a_changed_run(where,
+                                                                          monkeypatch):
+    from polarsmc.studies import regions
+
+    table = regions.region_map("point", n=4, headings=1, options=Options(dt=1e-2))
+    monkeypatch.setenv("POLARSMC_STORE_MODE", "verify")
+    assert regions.region_map("point", n=4, headings=1, options=Options(dt=1e-2)).equals(
+        table)                                       # re-run by sample, matched
+    meta, = where.glob("region_map-*.json")
+    assert "runs re-run" in json.loads(meta.read_text())["verified_how"]
+    # the foil: a stored table with one changed number fails its check
+    monkeypatch.setattr(store, "_VERIFIED", set())
+    path, = where.glob("region_map-*.pkl")
+    import pickle
+    bad = table.copy()
+    bad.iloc[0, bad.columns.get_loc("x0")] += 1e-12
+    payload = pickle.dumps(bad, protocol=5)
+    import hashlib
+    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
+    record = json.loads(meta.read_text())
+    record.pop("verified")
+    meta.write_text(json.dumps(record))
+    monkeypatch.setattr(regions, "RECHECK_MIN", 16)  # the whole 16-run map
+    with pytest.raises(store.StoreMismatch, match="16 of its 16 runs re-run"):
+        regions.region_map("point", n=4, headings=1, options=Options(dt=1e-2))

@@ -127,7 +127,22 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
     return determinant(lg.k0, s_theta, g2, lg.w_theta)
 
 
-@stored("region_map", ignore=("executor", "progress"))
+#: Share of a stored map's runs that verify mode re-runs (at least :data:`RECHECK_MIN`).
+RECHECK_SHARE = 0.02
+RECHECK_MIN = 64
+
+
+def _recheck(arguments: dict, table):
+    """Verify mode's check of a stored map: a seeded sample of its cells run again."""
+    size = min(len(table), max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * len(table)))))
+    rng = np.random.default_rng(20041)
+    sample = np.sort(rng.choice(np.asarray(table.index), size=size, replace=False))
+    fresh = region_map.uncached(**{**arguments, "cells": sample})
+    same = fresh.equals(table.loc[sample])
+    return same, f"{size} of its {len(table)} runs re-run"
+
+
+@stored("region_map", ignore=("executor", "progress"), check=_recheck)
 def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | None = None,
                gains: Gains | None = None, tolerance: Tolerance = CONVERGED, seed=0,
                executor=None, chunk: int = 2000, cells=None, progress=None,

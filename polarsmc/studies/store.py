@@ -24,10 +24,12 @@ Where.  ``$POLARSMC_STORE`` names the directory, or ``off``.  Unset, the store i
 the variable names one.  Nothing in the store is committed: a clean build computes
 every number.
 
-Modes.  ``$POLARSMC_STORE_MODE=verify`` recomputes every entry once (the entry's
-record notes it, so another process asking the same question reads it), and raises :class:`StoreMismatch` if the new result's bytes differ from the
-stored ones: a second, independent computation of every stored study in a new process,
-which is the reproducibility check of ``make test`` (see the Makefile).
+Modes.  ``$POLARSMC_STORE_MODE=verify`` checks every entry once in the new process (the
+entry's record notes it, so another process asking the same question reads it): the
+study is computed again and its pickled bytes compared, or, for a study that says how
+(``check``), a seeded sample of it is: a map re-runs a sample of its cells.  A
+difference raises :class:`StoreMismatch`.  This is the reproducibility check of
+``make test`` (see the Makefile).
 """
 
 from __future__ import annotations
@@ -219,7 +221,7 @@ def _note(meta: Path, update: dict) -> None:
     os.replace(tmp, meta)
 
 
-def _lookup(name: str, arguments: dict, compute):
+def _lookup(name: str, arguments: dict, compute, check=None):
     where = directory()
     if where is None:
         return compute()
@@ -242,6 +244,16 @@ def _lookup(name: str, arguments: dict, compute):
                 _note(meta, {"read_by": [_who()]})
                 return pickle.loads(payload)
             start = time.perf_counter()
+            if payload is not None and check is not None:   # verify mode, by sample
+                result = pickle.loads(payload)
+                same, how = check(arguments, result)
+                _VERIFIED.add(key)
+                if not same:
+                    raise StoreMismatch(f"{name}: {how} in a new process differs from "
+                                        f"the stored result ({path})")
+                _note(meta, {"verified": key, "verified_by": _who(), "verified_how": how,
+                             "verify_seconds": round(time.perf_counter() - start, 2)})
+                return result
             result = compute()
             seconds = time.perf_counter() - start
             fresh = pickle.dumps(result, protocol=5)
@@ -264,7 +276,7 @@ def _lookup(name: str, arguments: dict, compute):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
-def stored(name: str | None = None, *, ignore: tuple[str, ...] = ()):
+def stored(name: str | None = None, *, ignore: tuple[str, ...] = (), check=None):
     """Decorate a study so that each question is computed once per package and lock.
 
     Parameters
@@ -273,6 +285,11 @@ def stored(name: str | None = None, *, ignore: tuple[str, ...] = ()):
         The study's name in the store (default: module and function name).
     ignore : tuple of str
         Arguments that cannot change the result (an executor, a progress callback).
+    check : callable, optional
+        How verify mode checks a stored entry instead of computing it whole:
+        ``check(arguments, stored) -> (same, how)``, which recomputes a part (a seeded
+        sample of a map's runs) and says what it compared.  Default: the whole study
+        is computed again and its pickled bytes compared.
 
     Returns
     -------
@@ -297,7 +314,7 @@ def stored(name: str | None = None, *, ignore: tuple[str, ...] = ()):
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
             arguments = {k: v for k, v in bound.arguments.items() if k not in ignore}
-            return _lookup(study, arguments, lambda: fn(*args, **kwargs))
+            return _lookup(study, arguments, lambda: fn(*args, **kwargs), check)
 
         wrapper.uncached = fn
         wrapper.study = study
