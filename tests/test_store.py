@@ -121,7 +121,8 @@ def test_canonical_separates_what_differs_and_refuses_code():
     assert c(Options()) == c(Options())
     assert c(Options()) != c(Options(dt=5e-4))
     assert c(np.zeros(3)) != c(np.zeros(4)) and c(np.zeros(3)) != c(np.zeros(3, int))
-    assert c({"a": 1, "b": 2}) == c({"b": 2, "a": 1})
+    assert c({"a": 1, "b": 2}) == c({"a": 1, "b": 2})
+    assert c({"a": 1, "b": 2}) != c({"b": 2, "a": 1})    # the order shapes a table
     assert c((1, 2)) != c([1, 2])
     with pytest.raises(TypeError, match="must be data"):
         c(lambda: None)

@@ -19,6 +19,7 @@ from ..sim.registry import applies
 from ..model.scenarios import scenarios
 from ..sim.params import Disturbance, Options
 from ..sim.simulate import simulate
+from .store import stored
 
 __all__ = ["KANAYAMA_CASES", "COLUMNS", "designed_for", "comparison_rows",
            "comparison_table", "early_variation", "verdicts"]
@@ -98,6 +99,7 @@ def comparison_rows(options: Options, *, seed=0, after: float = 20.0,
     return rows
 
 
+@stored("comparison_table")
 def comparison_table(laws: dict, conditions: dict, *, seed=0, after: float = 20.0):
     """Every controller under every condition, on the grid of conditions, scenarios and
     controllers, with :data:`COLUMNS` as headings.

@@ -96,6 +96,7 @@ def random_postures(n: int, *, seed: int, rho_max: float = 60.0) -> list[Posture
                     rng.uniform(-np.pi, np.pi)) for _ in range(n)]
 
 
+@stored("initial_posture_study")
 def initial_posture_study(reference, postures, *, options: Options | None = None,
                           disturbance: Disturbance | None = None, seed=0,
                           tolerance: Tolerance = CONVERGED, label: str = "run"):

@@ -21,6 +21,7 @@ from dataclasses import replace
 from ..model.scenarios import scenario
 from ..sim.params import Aicardi, Dixon, Disturbance, Kanayama, Options
 from ..sim.simulate import simulate
+from .store import stored
 
 __all__ = ["CONT", "NO_DISTURBANCE", "FAMILIES", "MATCHED_ON", "family_options",
            "settling_time", "match_lambda", "matched_default"]
@@ -100,6 +101,7 @@ def settling_time(options: Options, case, *,
     return float(res.summary()["settling_time"].iloc[0])
 
 
+@stored("match_lambda")
 def match_lambda(controller: str, case=None, *, options: Options = CONT,
                  bracket: tuple[float, float] = (1.0, 3.0), xtol: float = 1e-3) -> float:
     """The ``lambda`` at which ``controller``'s family settles on ``case`` when the paper's

@@ -21,6 +21,7 @@ from .experiments import CONVERGED, Tolerance, run_tasks
 from ..sim.params import Disturbance, Gains, Options
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
+from .store import stored
 
 __all__ = ["PARAMETERS", "with_parameters", "chattering_index", "sensitivity_map"]
 
@@ -98,6 +99,7 @@ def chattering_index(result, *, after: float) -> np.ndarray:
     return tv / span
 
 
+@stored("sensitivity_map", ignore=("executor",))
 def sensitivity_map(x: tuple[str, list], y: tuple[str, list], *,
                     options: Options | None = None, disturbance: Disturbance | None = None,
                     cases=None, seed: int = 0, after: float = 20.0,

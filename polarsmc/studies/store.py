@@ -171,9 +171,8 @@ def canonical(value):
         return [type(value).__name__, *(canonical(v) for v in value)]
     if isinstance(value, (set, frozenset)):
         return ["set", sorted(json.dumps(canonical(v)) for v in value)]
-    if isinstance(value, dict):
-        return ["dict", sorted([json.dumps(canonical(k)), canonical(v)]
-                               for k, v in value.items())]
+    if isinstance(value, dict):          # in order: a study's output follows it
+        return ["dict", [[canonical(k), canonical(v)] for k, v in value.items()]]
     raise TypeError(f"a stored study's argument must be data, got {type(value).__name__}")
 
 
