@@ -34,7 +34,7 @@ $(STAMP): environment.lock pyproject.toml
 # cache.  So `make test` after `make book` executes nothing again for the book.  (git's
 # index is a prerequisite: after a commit, 18_environment, which prints the commit and
 # the tree's state, is executed again, alone.)
-NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n 's|^ *- file: *||p' _toc.yml)))
+NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n -e 's|^root: *||p' -e 's|^ *- file: *||p' _toc.yml)))
 CACHE     := _build/.jupyter_cache
 BOOK      := _build/book.keys
 PACKAGE   := $(wildcard $(shell git ls-files polarsmc 2>/dev/null || find polarsmc -type f))
