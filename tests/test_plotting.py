@@ -225,3 +225,31 @@ def test_sensitivity_plot_writes_each_cell_and_marks_the_paper_and_the_short_cel
     assert [p.get_xy() for p in outlined] == [(0.5, 1.5)]     # the mark
     assert [t.get_text() for t in ax.get_xticklabels()] == ["1", "2"]
     plt.close(fig)
+
+
+def test_region_share_plot_colours_each_start_by_its_share_of_converged_headings():
+    import pandas as pd
+
+    from polarsmc.outputs.plotting import region_share_plot
+
+    # a 3 x 2 grid of starts, two headings each; the reference starts at (1, 1)
+    xs, ys, headings = [0.0, 1.0, 2.0], [-1.0, 3.0], [0.0, np.pi]
+    rows = [(x, y, th) for th in headings for x in xs for y in ys]
+    table = pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
+    table["kind"] = "converged"
+    table.loc[(table.x0 == 2.0) & (table.y0 == -1.0) & (table.theta0 == 0.0),
+              "kind"] = "diverged"                    # one of its two headings
+    table.loc[(table.x0 == 0.0) & (table.y0 == 3.0), "kind"] = "not settled"
+    fig, ax = plt.subplots()
+    mesh = region_share_plot(table, ax, title="a map")
+    shares = np.asarray(mesh.get_array())
+    # rows are y (upwards), columns x: a transposed or flattened grid would differ
+    assert shares.tolist() == [[1.0, 1.0, 0.5], [0.0, 1.0, 1.0]]
+    assert mesh.get_clim() == (0.0, 1.0)
+    marks = {ln.get_label(): (ln.get_xdata()[0], ln.get_ydata()[0]) for ln in ax.lines}
+    assert marks == {"origin": (0.0, 0.0), "reference's start": (1.0, 1.0)}
+    assert ax.get_title() == "a map"
+    # a start that was not run is left blank, not counted as a failure
+    fewer = region_share_plot(table[~((table.x0 == 1.0) & (table.y0 == 3.0))])
+    assert np.ma.is_masked(np.ma.masked_invalid(fewer.get_array())[1, 1])
+    plt.close(fig)

@@ -9,7 +9,7 @@ from ..base.enums import Mode
 
 __all__ = ["xy_plot", "errors_plot", "velocities_plot", "torques_plot", "modes_plot",
            "scenario_figure", "transient_window", "unwrapped", "use_book_style",
-           "region_map_plot", "sensitivity_plot", "FAILURE_STYLE", "ANGLES", "REF_STYLE",
+           "region_map_plot", "region_share_plot", "sensitivity_plot", "FAILURE_STYLE", "ANGLES", "REF_STYLE",
            "ROBOT_STYLE"]
 
 #: The paper's convention: reference dashed, robot solid.
@@ -490,6 +490,54 @@ def region_map_plot(table, theta0: float, ax=None, vmax: float = 10.0):
     ax.legend(loc="upper left", fontsize="x-small", framealpha=0.8)
     ax.figure.colorbar(sc, ax=ax, label="settling time (s)", shrink=0.8)
     return ax
+
+
+def region_share_plot(table, ax=None, *, title: str | None = None):
+    """A whole region-of-attraction map on one axes: at each initial position, the share
+    of its initial headings from which the run converged.
+
+    Parameters
+    ----------
+    table : DataFrame
+        From :func:`polarsmc.studies.regions.region_map` (columns ``x0``, ``y0`` and
+        ``kind``; every heading of the map, or the cells that were run).
+    ax : matplotlib Axes, optional
+        Where to draw.
+    title : str, optional
+        Drawn above the map.
+
+    Returns
+    -------
+    matplotlib QuadMesh
+        One square per initial position, coloured from 0 (no heading converges) to 1
+        (every heading does), x along the columns and y along the rows; a position
+        without runs is left blank.  The origin is a cross and the reference's start,
+        the centre of the map's square, a star.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"x0": [0.0, 0.0, 1.0, 1.0], "y0": [0.0] * 4,
+    ...                   "kind": ["converged", "diverged", "converged", "converged"]})
+    >>> region_share_plot(t).get_array().tolist()
+    [[0.5, 1.0]]
+    """
+    ax = _ax(ax)
+    share = (table["kind"] == "converged").groupby([table["y0"], table["x0"]]).mean()
+    grid = share.unstack("x0")
+    xs, ys = grid.columns.to_numpy(float), grid.index.to_numpy(float)
+    mesh = ax.pcolormesh(xs, ys, grid.to_numpy(float), shading="nearest",
+                         cmap="viridis", vmin=0.0, vmax=1.0)
+    ax.plot(0.0, 0.0, "w+", ms=12, mew=2.0, label="origin")
+    ax.plot(0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max()), "*",
+            color="w", mec="k", ms=12, label="reference's start")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.grid(False)
+    if title is not None:
+        ax.set_title(title)
+    return mesh
 
 
 def sensitivity_plot(frame, column: str, ax=None, mark=None, label: str | None = None,
