@@ -16,7 +16,8 @@ chapters:
   - file: book/11_actuators
   - file: book/12_comparison
   - file: book/13_repaired
-  - file: book/14_animation
-  - file: book/15_tables
-  - file: book/16_environment
+  - file: book/15_conclusions
+  - file: book/16_animation
+  - file: book/17_tables
+  - file: book/18_environment
   - file: book/references
