@@ -511,8 +511,8 @@ def region_share_plot(table, ax=None, *, title: str | None = None):
     matplotlib QuadMesh
         One square per initial position, coloured from 0 (no heading converges) to 1
         (every heading does), x along the columns and y along the rows; a position
-        without runs is left blank.  The origin is a cross and the reference's start,
-        the centre of the map's square, a star.
+        without runs is left blank.  The reference's start, the centre of the map's
+        square, is a star and the origin a cross drawn over it.
 
     Examples
     --------
@@ -528,9 +528,9 @@ def region_share_plot(table, ax=None, *, title: str | None = None):
     xs, ys = grid.columns.to_numpy(float), grid.index.to_numpy(float)
     mesh = ax.pcolormesh(xs, ys, grid.to_numpy(float), shading="nearest",
                          cmap="viridis", vmin=0.0, vmax=1.0)
-    ax.plot(0.0, 0.0, "w+", ms=12, mew=2.0, label="origin")
     ax.plot(0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max()), "*",
-            color="w", mec="k", ms=12, label="reference's start")
+            color="w", mec="k", ms=11, label="reference's start")
+    ax.plot(0.0, 0.0, "k+", ms=9, mew=1.5, label="origin")
     ax.set_aspect("equal")
     ax.set_xlabel("x0 (m)")
     ax.set_ylabel("y0 (m)")
