@@ -23,7 +23,9 @@ The rules:
   of the same notebook whose code does), a ``<figcaption>``, or a paragraph of text
   right after the cell;
 * wide blocks: a ``pre`` (code or output) wider than the column it sits in, measured in
-  the browser as ``scrollWidth > clientWidth``.
+  the browser as ``scrollWidth > clientWidth``;
+* the landing page (:func:`landing_problems`) answers first: a verdict table whose rows
+  each link to their evidence, and a figure, both before the list of chapters.
 """
 
 from __future__ import annotations
@@ -382,4 +384,72 @@ def wide_blocks(measures: Iterable[dict], slack: int = 1) -> list[str]:
             problems.append(f"block {m['scrollWidth'] - m['clientWidth']} px wider than "
                             f"its column ({m['clientWidth']} px): longest line "
                             f"{_squash(longest, 120)}")
+    return problems
+
+
+def _verdict_table(content: Tag) -> Tag | None:
+    """The first prose table whose header row names a verdict column."""
+    for table in content.find_all("table"):
+        head = table.find("tr")
+        if _is_prose(table) and head is not None and any(
+                "verdict" in c.get_text().lower() for c in head.find_all(["th", "td"])):
+            return table
+    return None
+
+
+def _before(a: Tag, b: Tag) -> bool:
+    """Whether ``a`` comes before ``b`` in the document."""
+    return any(el is b for el in a.find_all_next())
+
+
+def landing_problems(html: str) -> list[str]:
+    """What the landing page lacks of "the answer first": a verdict table (a table in
+    the prose whose header names a verdict column, with at least one row, each row
+    filled and linking to its evidence) and a figure, both before the list of chapters
+    when there is one.
+
+    Parameters
+    ----------
+    html : str
+        The landing page.
+
+    Returns
+    -------
+    list of str
+        One problem per missing or misplaced part.
+
+    Examples
+    --------
+    >>> good = ("<article class='bd-article'><table><tr><th>claim</th><th>verdict</th>"
+    ...         "</tr><tr><td>x</td><td><a href='a.html#e'>holds</a></td></tr></table>"
+    ...         "<img src='f.png' alt='the maps'></article>")
+    >>> landing_problems(good)
+    []
+    >>> landing_problems(good.replace("verdict", "outcome").replace("<img", "<br"))
+    ['no verdict table (a table whose header names a verdict column)', 'no figure']
+    """
+    content = _content(soup_of(html))
+    problems = []
+    table = _verdict_table(content)
+    if table is None:
+        problems.append("no verdict table (a table whose header names a verdict column)")
+    else:
+        rows = [tr for tr in table.find_all("tr") if tr.find_parent("table") is table][1:]
+        if not rows:
+            problems.append("the verdict table has no rows")
+        for tr in rows:
+            cells = tr.find_all(["td", "th"], recursive=False)
+            if not all(c.get_text(strip=True) for c in cells):
+                problems.append(f"verdict row {_row_name(tr)}: an empty cell")
+            if tr.find("a", href=True) is None:
+                problems.append(f"verdict row {_row_name(tr)}: no link to its evidence")
+    figures = content.find_all("img")
+    if not figures:
+        problems.append("no figure")
+    chapters = content.select_one(".toctree-wrapper")
+    if chapters is not None:
+        if table is not None and not _before(table, chapters):
+            problems.append("the verdict table comes after the list of chapters")
+        if figures and not _before(figures[0], chapters):
+            problems.append("the figure comes after the list of chapters")
     return problems

@@ -7,7 +7,9 @@ without a browser) and fails on TeX left raw in the text, a table row split by m
 link that leads nowhere, a figure without a caption or description, and a code or output
 block wider than the column; :data:`KNOWN` lists the few it tolerates, each with why.
 Every notebook page must offer its executed notebook in the download menu: the test
-follows the link and reads a notebook with outputs, served from loopback.  Outside CI the test skips (saying so) when
+follows the link and reads a notebook with outputs, served from loopback.  The landing
+page must answer first: a verdict table linked to its evidence and a figure, before the
+list of chapters, the table starting within the first screen.  Outside CI the test skips (saying so) when
 chromium or the built book is missing; with POLARSMC_REQUIRE_BROWSER=1 (set by .ci/run) it
 fails instead.  POLARSMC_BOOK_HTML points it at another build (default _build/html).
 """
@@ -15,6 +17,7 @@ fails instead.  POLARSMC_BOOK_HTML points it at another build (default _build/ht
 import functools
 import http.server
 import os
+import re
 import shutil
 import threading
 from pathlib import Path
@@ -206,10 +209,10 @@ KNOWN: dict[tuple[str, str], str] = {
         "09's timing of the two systems prints 109 characters",
     ("book/09_region.html", "converge with the bound at"):
         "09's divergence-bound check prints 91 characters",
-    ("book/16_environment.html", "'built from commit"):
-        "16's provenance line: a 40-digit hash and the tree's state (94 when dirty)",
-    ("book/16_environment.html", "numba threads, numpy"):
-        "16's platform line, as long as the machine's platform string (91 here)",
+    ("book/18_environment.html", "'built from commit"):
+        "18's provenance line: a 40-digit hash and the tree's state (94 when dirty)",
+    ("book/18_environment.html", "numba threads, numpy"):
+        "18's platform line, as long as the machine's platform string (91 here)",
     # a figure with no title, caption or text after it
     ("book/13_repaired.html", "'alpha = np.linspace(-np.pi, np.pi, 1441)'"):
         "13's determinant figure: give its cell a myst-nb figure caption",
@@ -217,8 +220,8 @@ KNOWN: dict[tuple[str, str], str] = {
 #: Of :data:`KNOWN`, the entries whose problem depends on the machine that builds the
 #: book or the state of its tree (a clean tree's line is shorter), so that their absence
 #: is not staleness.
-MACHINE_DEPENDENT = {("book/16_environment.html", "numba threads, numpy"),
-                     ("book/16_environment.html", "'built from commit")}
+MACHINE_DEPENDENT = {("book/18_environment.html", "numba threads, numpy"),
+                     ("book/18_environment.html", "'built from commit")}
 
 #: Opens what the reader can open (hidden inputs, dropdowns) so that it is measured too.
 _EXPAND = """() => {
@@ -314,3 +317,79 @@ def test_glued_tables_keep_their_columns():
                 problems += [f"{path.name}: {p}" for p in page_checks.split_markdown_rows(md)]
     assert tables, "no glued Markdown table found: is the ledger still glued?"
     assert not problems, "\n".join(problems)
+
+
+#: The landing page's verdicts, as the browser finds them: the first table of the
+#: article whose header row names a verdict column, and where its top is on the page.
+_VERDICT_TOP = """() => {
+    const t = Array.from(document.querySelectorAll('article table')).find(
+        t => t.rows.length && /verdict/i.test(t.rows[0].textContent));
+    return t ? t.getBoundingClientRect().top + window.scrollY : null;
+}"""
+
+
+def test_the_landing_page_answers_first(server, browser):
+    """The page a reader lands on shows the verdicts and the figure before the chapters,
+    and the verdicts within the first screen (page_checks.landing_problems)."""
+    ctx = browser.new_context(viewport=VIEWPORT)
+    pg = ctx.new_page()
+    try:
+        pg.goto(f"{server}/index.html", wait_until="networkidle")
+        if pg.evaluate("() => document.querySelector('.math') !== null"):
+            pg.wait_for_function("() => window.MathJax && MathJax.startup "
+                                 "&& MathJax.startup.promise", timeout=15000)
+            pg.evaluate("() => MathJax.startup.promise")
+        html, top = pg.content(), pg.evaluate(_VERDICT_TOP)
+        shown = urlparse(pg.url).path.lstrip("/")
+    finally:
+        ctx.close()
+    problems = page_checks.landing_problems(html)
+    if top is not None and top > VIEWPORT["height"]:
+        problems.append(f"the verdict table starts {top:.0f} px down, below the first "
+                        f"screen ({VIEWPORT['height']} px)")
+    assert not problems, f"{shown}:\n" + "\n".join(problems)
+
+
+def _landing(table=True, figure=True, chapters_first=False, links=True):
+    verdicts = ("<table><thead><tr><th>the paper claims</th><th>verdict</th>"
+                "<th>evidence</th></tr></thead><tbody><tr><td>Theorem 1</td>"
+                "<td>holds</td><td>" + ("<a href='book/04.html#x'>proof</a>" if links
+                                        else "proof") + "</td></tr></tbody></table>")
+    body = ("<h1>polarsmc</h1>" + (verdicts if table else "<p>no table</p>")
+            + ("<img src='_images/maps.png' alt='maps.png'>" if figure else ""))
+    toc = "<div class='toctree-wrapper'><ul><li><a href='a.html'>1.</a></li></ul></div>"
+    body = toc + body if chapters_first else body + toc
+    return f"<html><body><article class='bd-article'>{body}</article></body></html>"
+
+
+def test_the_landing_rules_flag_a_page_without_the_answer():
+    """The rule the landing test applies, on synthetic pages: the complete page passes,
+    and each page with one part missing or misplaced is flagged for that part."""
+    assert page_checks.landing_problems(_landing()) == []
+    cases = {"no verdict table": _landing(table=False),
+             "no figure": _landing(figure=False),
+             "no link to its evidence": _landing(links=False),
+             "after the list of chapters": _landing(chapters_first=True)}
+    for expected, html in cases.items():
+        found = page_checks.landing_problems(html)
+        assert found and all(expected in p for p in found), (expected, found)
+    # a DataFrame in an output is not the verdict table, whatever its columns say
+    output = _landing().replace("<table>", "<div class='cell_output'><table>").replace(
+        "</table>", "</table></div>")
+    assert "no verdict table" in " ".join(page_checks.landing_problems(output))
+
+
+def test_the_reading_guide_names_every_chapter():
+    """The introduction's "How to read this book" links every chapter of the toc."""
+    import nbformat
+    import yaml
+
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    chapters = [Path(c["file"]).name for c in toc["chapters"]]
+    intro = nbformat.read(ROOT / "book" / "01_introduction.ipynb", as_version=4)
+    guide = next(c.source for c in intro.cells if c.cell_type == "markdown"
+                 and c.source.startswith("## How to read this book"))
+    linked = set(re.findall(r"\{doc\}`(?:[^`<]*<)?([\w.]+)>?`", guide))
+    missing = [c for c in chapters if c != "01_introduction" and c not in linked]
+    assert not missing, f"the reading guide does not name {missing}"
+    assert "index" in linked
