@@ -9,8 +9,8 @@ from ..base.enums import Mode
 
 __all__ = ["xy_plot", "errors_plot", "velocities_plot", "torques_plot", "modes_plot",
            "scenario_figure", "transient_window", "unwrapped", "use_book_style",
-           "region_map_plot", "region_share_plot", "sensitivity_plot", "FAILURE_STYLE", "ANGLES", "REF_STYLE",
-           "ROBOT_STYLE"]
+           "region_map_plot", "region_share_plot", "sensitivity_plot", "FAILURE_STYLE",
+           "ANGLES", "REF_STYLE", "ROBOT_STYLE"]
 
 #: The paper's convention: reference dashed, robot solid.
 REF_STYLE = dict(color="k", linestyle="--", linewidth=1.3, label="reference", zorder=3)
