@@ -70,7 +70,7 @@ def test_the_rules_on_a_synthetic_book():
 
 def test_every_entry_is_cited_and_every_citation_is_an_entry():
     texts = book_texts()
-    assert "01_introduction.ipynb" in texts and "index.md" in texts
+    assert "01_introduction.ipynb" in texts and "index.ipynb" in texts
     bib = (BOOK / "references.bib").read_text()
     assert len(bib_keys(bib)) >= 5
     assert bibliography_problems(bib, texts) == []
