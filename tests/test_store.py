@@ -197,6 +197,13 @@ def test_the_records_page_lists_each_study_once(where, tmp_path):
     assert lines[0].startswith("| study |")
     rows = [l for l in lines[2:] if "test-counting" in l]
     assert len(rows) == 1 and "09_region" in rows[0] and "01_introduction" in rows[0]
+    store.label("09_region")
+    try:
+        study(2.0)                               # a second entry of the same chapter
+    finally:
+        store.label("")
+    rows = [l for l in store.records_markdown().splitlines() if "test-counting" in l]
+    assert len(rows) == 1 and "| 2 |" in rows[0]
     assert store.main(["bogus"]) == 2
 
 

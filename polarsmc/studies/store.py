@@ -385,7 +385,7 @@ def prune(where: Path | None = None) -> int:
 
 
 def records_markdown(where: Path | None = None) -> str:
-    """:func:`records` as a Markdown table, for the book's page on its own build.
+    """:func:`records` as a Markdown table, one row per study and chapter that computed it.
 
     Parameters
     ----------
@@ -395,14 +395,20 @@ def records_markdown(where: Path | None = None) -> str:
     Returns
     -------
     str
-        A table with one row per stored study (or a sentence when there is none).
+        Columns: the study, the chapter that computed it, how many entries (questions),
+        their seconds in all, and the other chapters that read them; or a sentence
+        when the store is empty.
     """
     table = records(where)
     if table.empty:
         return "The results store holds nothing: no chapter asked for a stored study.\n"
-    lines = ["| study | computed in | seconds | read by |", "|---|---|---:|---|"]
-    for r in table.itertuples():
-        cells = [r.study, r.computed_by, f"{r.seconds:.1f}", r.read_by or "(only there)"]
+    lines = ["| study | computed in | entries | seconds | read by |",
+             "|---|---|---:|---:|---|"]
+    for (study, who), rows in table.groupby(["study", "computed_by"], sort=True):
+        readers = sorted({r.strip() for text in rows.read_by for r in text.split(",")
+                          if r.strip() and r.strip() != who})
+        cells = [study, who, str(len(rows)), f"{rows.seconds.sum():.1f}",
+                 ", ".join(readers) or "(none other)"]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(lines) + "\n"
 
