@@ -178,8 +178,8 @@ def exit_sweep(exit_distances, kinds=KINDS, *, systems=SYSTEMS, cases=None,
     Returns
     -------
     DataFrame
-        Indexed by ``(system, kind, exit_distance, label)``: ``status`` and the columns
-        of :func:`heading_episodes`.
+        Indexed by ``(system, kind, exit_distance, label)``, sorted: ``status`` and the
+        columns of :func:`heading_episodes`.
 
     Examples
     --------
@@ -205,4 +205,4 @@ def exit_sweep(exit_distances, kinds=KINDS, *, systems=SYSTEMS, cases=None,
                         "status": r.status[i], **heading_episodes(r, i)}
     table = pd.DataFrame.from_dict(rows, orient="index")
     table.index.names = ["system", "kind", "exit_distance", "label"]
-    return table
+    return table.sort_index()
