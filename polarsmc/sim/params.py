@@ -125,9 +125,11 @@ class Switching:
     The heading-direction controller is entered when the reference is still
     (``|v_r| <= still_speed``), the planar distance to the reference is below ``enter_distance``
     and the robot's speed ``|v_c|`` is below ``enter_speed``.  It is left (back to the position
-    controller) when the reference moves or the distance exceeds ``exit_distance``; since (35)
-    sets ``u1 = 0``, the disturbance can push the robot away while it turns, and this
-    hysteresis band is what brings the position controller back.
+    controller) when the reference moves or the distance exceeds ``exit_distance``.  The
+    heading mode has no position feedback (the literal (35) sets ``u1 = 0``; the default
+    brakes), so a disturbance can push the robot away while it turns, and this hysteresis
+    band is what brings the position controller back; under a persistent disturbance the
+    distance then cycles between the two thresholds (the book's "Beyond the paper").
 
     Parameters
     ----------
@@ -143,7 +145,8 @@ class Switching:
     brake : bool
         ``True`` (the default) departs from (35): in the heading mode it sets
         ``u1 = -q1 v_c - p1 sat(v_c)``, the sliding law of (35) applied to ``s_1 = v_c - v_r``,
-        so that the robot stops instead of coasting at the speed it had when the mode began.
+        so that the robot stops instead of coasting at the speed it had when the mode began
+        (under a zero-mean disturbance; a persistent one holds it at a drift speed).
         With ``brake=False`` (the literal (35)) Scenario 2's final posture depends on the
         seed; the book's reproducibility chapter shows both.
     n_surface : bool
