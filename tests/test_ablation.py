@@ -3,7 +3,7 @@
 import numpy as np
 
 from polarsmc import Options, Repaired
-from polarsmc.studies.ablation import ablation, k0_sweep
+from polarsmc.studies.ablation import ablation, k0_sweep, point_at_horizon
 from polarsmc.studies.regions import map_verdict
 
 CONT = dict(system="continuous")
@@ -35,3 +35,24 @@ def test_the_k0_sweep_runs_each_k0_in_each_system():
     assert np.isnan(t.loc["0.70", "point, continuous"])
     assert 0 <= t.loc["0.00", "point, continuous"] <= 1
     assert Repaired().k0 != 0.7
+
+
+def test_the_point_map_at_a_longer_horizon_adds_only_runs_that_settle_late():
+    from polarsmc.studies.refinement import longer_horizon
+    from polarsmc.studies.regions import region_map
+
+    t = point_at_horizon([0.0, 0.5], n=4, system="continuous")
+    assert list(t.index) == ["0.00", "0.50"] and t.index.name == "k0"
+    for k0 in (0.0, 0.5):
+        row = t.loc[f"{k0:.2f}"]
+        opt = Options(controller="repaired", repaired=Repaired(k0=k0), **CONT)
+        table = region_map("point", n=4, options=opt)
+        ns = int((table["kind"] == "not settled").sum())
+        late = longer_horizon(table, "point", opt, n=4) if ns else \
+            {"not settled at 15 s": 0, "converged by 60 s": 0}
+        assert row["converged at 15 s"] == map_verdict(table)["converged"]
+        assert row["converged by 60 s"] == row["converged at 15 s"] + \
+            late["converged by 60 s"] / len(table)
+        assert row["not settled at 60 s"] == \
+            late["not settled at 15 s"] - late["converged by 60 s"]
+        assert row["converged by 60 s"] <= 1.0

@@ -132,3 +132,23 @@ def test_lyapunov_rise_table_separates_the_exact_reading_from_the_kinematic():
     r = simulate(scenario(1), options=Options(**CONT), disturbance=quiet,
                  record_interval=1e-3)
     assert shares.loc["Scenario 1", "kinematic"] == lyapunov_rises(r, outside=0.05)["share"]
+
+
+def test_the_growth_bound_holds_along_repaired_runs_and_a_looser_k0_breaks_it():
+    """|s_theta| <= (|s2| + |Gamma| + sqrt(2) k0 w/2) / (1 - sqrt(2) k0) along the run;
+    written with a smaller k0 than the run's (a bound the algebra does not give), it
+    fails at the k0 = 0.65 start whose transient the 1e6 guard stopped."""
+    from polarsmc import Disturbance, Repaired, simulate
+    from polarsmc.studies.reaching import growth_bound_along
+    from polarsmc.studies.regions import map_cases
+
+    case = map_cases("line", 8)[1][128]
+    run = simulate(case, disturbance=Disturbance(kind="none"), record_interval=1e-3,
+                   options=Options(controller="repaired", diverge_bound=1e10,
+                                   repaired=Repaired(k0=0.65), **CONT))
+    good = growth_bound_along(run)
+    assert good["holds"] and 0 < good["ratio"] <= 1 and len(good["t"]) > 1000
+    bad = growth_bound_along(run, k0=0.5)
+    assert not bad["holds"] and bad["ratio"] > 1
+    with pytest.raises(ValueError, match="1/sqrt"):
+        growth_bound_along(run, k0=0.75)

@@ -36,3 +36,26 @@ def test_the_symbolic_check_can_fail():
     sdot = np.array(f_sdot(*qc, *zc, *qr, *zr, u1, u2, 0, 0, *k))
     target = -np.array([g.q1, g.q2]) * np.array([s1, s2]) - np.sign([s1, s2])
     assert np.abs(sdot - target).max() > 1e-3
+
+
+def test_the_growth_bound_of_the_repaired_law_holds_symbolically():
+    import sympy as sp
+
+    from polarsmc.oracles.symbolic import growth_bound
+
+    r = growth_bound()
+    assert r["rows"] == [0, 0] and r["huber"] == 0 and r["gronwall"] == 0
+    k0, w, x = sp.symbols("k0 w x", nonnegative=True)
+    for corner in r["margin_corners"]:
+        value = corner.subs({sp.Symbol("k0", real=True): 0.3,
+                             sp.Symbol("w", positive=True): 0.05,
+                             sp.Symbol("x", positive=True): 2.0})
+        assert float(value) >= 0, corner
+    # the foil: with the factor 1 - k0 in place of 1 - sqrt(2) k0, a corner goes negative
+    c, d = sp.symbols("c d", nonnegative=True)
+    foil = r["margin"] + (1 - sp.sqrt(2) * sp.Symbol("k0", real=True)) * sp.Symbol(
+        "x", positive=True) - (1 - sp.Symbol("k0", real=True)) * sp.Symbol("x", positive=True)
+    worst = foil.subs({c: sp.sqrt(2), d: 0, sp.Symbol("k0", real=True): 0.3,
+                       sp.Symbol("w", positive=True): 0.05,
+                       sp.Symbol("x", positive=True): 2.0})
+    assert float(worst) < 0

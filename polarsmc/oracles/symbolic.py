@@ -21,7 +21,7 @@ from ..sim.packing import kernel_options, law_gains
 from ..sim.params import Gains, Options, Repaired
 
 __all__ = ["surface_rate", "check_position_law", "input_matrix", "determinant_bound",
-           "domination_obstruction", "sliding_rates"]
+           "domination_obstruction", "sliding_rates", "growth_bound"]
 
 
 def _surface(sign2, x_rho, x_phi, s_theta, h, k0, sigma_rho, sigma_phi, rho_c, alpha):
@@ -295,3 +295,74 @@ def sliding_rates(kind: str = "M"):
               xp: (-k0 * sf * h - c * st * sp.cos(a)) / rc}
     return {"solution": sol,
             "residuals": [sp.simplify(sol[x] - stated[x]) for x in (xr, xp)]}
+
+
+def growth_bound():
+    """The step that gives existence during reaching, in sympy: while ``s`` is bounded,
+    the velocities grow at most linearly in ``rho_c``, so ``rho_c`` at most exponentially.
+
+    Four facts, each a residual that must simplify to 0 or an expression that must be
+    non-negative:
+
+    * the rows of (17) along the kinematics (11), (12): ``s1 = v_c + k0 h g1 + Gamma1``
+      and ``s2 = s_theta + k0 h g2 + Gamma`` with ``Gamma = sin a (k1 rho_e - rho_r_dot)
+      + rho_c cos a (k2 phi_e - phi_r_dot)`` and ``Gamma1 = cos a (k1 rho_e -
+      rho_r_dot) - rho_c sin a (k2 phi_e - phi_r_dot)`` (``a = phi_c - theta_c``): the
+      kinematic identity ``cos a rho_c_dot - rho_c sin a phi_c_dot = v_c`` and ``sin a
+      rho_c_dot + rho_c cos a phi_c_dot = 0`` does the work;
+    * the smoothed ``h`` (:func:`~polarsmc.laws.surfaces.abs_smooth`) lies between
+      ``|x|`` and ``|x| + w/2``: inside its band ``h - |x| = (|x| - w)^2 / (2 w)``;
+    * hence, with ``|g2| <= sqrt(2)`` and ``k0 < 1/sqrt(2)``, ``|s_theta + k0 g2 h| >=
+      (1 - sqrt(2) k0) |s_theta| - sqrt(2) k0 w / 2``, i.e. ``|s_theta| <= (|s2| +
+      |Gamma| + sqrt(2) k0 w / 2) / (1 - sqrt(2) k0)``: the ``margin`` entry is the
+      difference of the two sides of the first inequality, non-negative;
+    * Gronwall: ``rho(t) = (1 + rho0) exp(C t) - 1`` solves ``rho_dot = C (1 + rho)``,
+      the bound on ``rho_c_dot = v_c cos a`` once ``|v_c| <= C (1 + rho_c)``.
+
+    Returns
+    -------
+    dict
+        ``rows`` (two residuals of the rows' identities), ``huber`` (the residual of the
+        band identity), ``margin`` (``|s_theta + k0 g2 h|`` minus the lower bound, written
+        with ``|s_theta| = x >= 0``, ``g2 = -c``, ``c`` in ``[0, sqrt(2)]``, ``h = x + d``,
+        ``d`` in ``[0, w/2]``: bilinear in ``c`` and ``d``, so least at a corner of that
+        box), ``margin_corners`` (its values at the four corners, each of which must be
+        ``>= 0`` for ``k0, w, x >= 0``), and
+        ``gronwall`` (the residual of the ODE).
+
+    Examples
+    --------
+    >>> r = growth_bound()
+    >>> [sp == 0 for sp in r["rows"]], r["huber"] == 0, r["gronwall"] == 0
+    ([True, True], True, True)
+    """
+    import sympy as sp
+
+    rc, pc, tc, v, rr, pr, tr, vr = sp.symbols("rho_c phi_c theta_c v_c rho_r phi_r "
+                                                "theta_r v_r", real=True)
+    k0, k1, k2, h, st = sp.symbols("k0 k1 k2 h s_theta", real=True)
+    sr, sf = sp.symbols("sigma_rho sigma_phi", real=True)
+    a, ar = pc - tc, pr - tr
+    rr_dot, pr_dot = vr * sp.cos(ar), -vr * sp.sin(ar) / rr
+    x_rho = v * sp.cos(a) - rr_dot + k1 * (rc - rr)
+    x_phi = -v * sp.sin(a) / rc - pr_dot + k2 * (pc - pr)
+    s = _surface(1, x_rho, x_phi, st, h, k0, sr, sf, rc, a)
+    g1 = sp.cos(a) * sr - sp.sin(a) * sf
+    g2 = sp.sin(a) * sr + sp.cos(a) * sf
+    gam = sp.sin(a) * (k1 * (rc - rr) - rr_dot) + rc * sp.cos(a) * (k2 * (pc - pr) - pr_dot)
+    gam1 = sp.cos(a) * (k1 * (rc - rr) - rr_dot) - rc * sp.sin(a) * (k2 * (pc - pr) - pr_dot)
+    rows = [sp.simplify(s[0] - (v + k0 * h * g1 + gam1)),
+            sp.simplify(s[1] - (st + k0 * h * g2 + gam))]
+    x, w = sp.symbols("x w", positive=True)
+    huber = sp.simplify(x ** 2 / (2 * w) + w / 2 - x - (x - w) ** 2 / (2 * w))
+    c, d = sp.symbols("c d", nonnegative=True)
+    # the worst case of |x + k0 g2 h| >= x - k0 |g2| h is g2 = -c, h = x + d:
+    margin = sp.expand((x - k0 * c * (x + d))
+                       - ((1 - sp.sqrt(2) * k0) * x - sp.sqrt(2) * k0 * w / 2))
+    corners = [sp.simplify(margin.subs({c: cc, d: dd}))
+               for cc in (0, sp.sqrt(2)) for dd in (0, w / 2)]
+    t, C, r0 = sp.symbols("t C rho0", nonnegative=True)
+    rho = (1 + r0) * sp.exp(C * t) - 1
+    gronwall = sp.simplify(sp.diff(rho, t) - C * (1 + rho))
+    return {"rows": rows, "huber": huber, "margin": margin, "margin_corners": corners,
+            "gronwall": gronwall}

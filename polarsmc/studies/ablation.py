@@ -4,7 +4,9 @@
 * :func:`ablation`: for each variant of the law, how many of the six scenarios
   converge and the line map's verdict (share converged and the count of each failure);
 * :func:`k0_sweep`: the repaired law's line map for a range of ``k0`` in several
-  systems, and the point map for a few, beside the bound ``1 - sqrt(2) k0`` of ``D``.
+  systems, and the point map for a few, beside the bound ``1 - sqrt(2) k0`` of ``D``;
+* :func:`point_at_horizon`: the point map for a few ``k0`` at a horizon where slow runs
+  finish, the evidence for the smallest repair.
 """
 
 from __future__ import annotations
@@ -15,9 +17,10 @@ from ..model.scenarios import scenarios
 from ..sim.params import Disturbance, Options, Repaired
 from ..sim.simulate import simulate
 from .experiments import CONVERGED
-from .regions import map_verdict, region_map
+from .refinement import longer_horizon
+from .regions import MAPS, map_verdict, region_map
 
-__all__ = ["ablation", "k0_sweep"]
+__all__ = ["ablation", "k0_sweep", "point_at_horizon"]
 
 _FAILURES = ("diverged", "singular", "stalled")
 
@@ -108,3 +111,52 @@ def k0_sweep(k0s, systems: dict, *, n: int = 8, point_k0s=(0.0, Repaired().k0),
                 "point", n=n, options=opt))["converged"]
         rows[f"{k0:.2f}"] = row
     return pd.DataFrame(rows).T.rename_axis("k0"), maps
+
+
+def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0, **options):
+    """The repaired law's point map for each ``k0``, with the runs not settled at the
+    map's horizon re-run ``factor`` times as long.
+
+    Parameters
+    ----------
+    k0s : iterable of float
+        The values of ``Repaired.k0``.
+    n : int
+        Grid points per side (4 headings).
+    factor : float
+        How much longer the re-runs are (4: the point map's 15 s become 60 s).
+    **options
+        Passed to :class:`~polarsmc.sim.params.Options` besides the controller (e.g.
+        ``system="continuous"``, ``diverge_bound=1e10``).
+
+    Returns
+    -------
+    DataFrame
+        Indexed by ``k0`` (as text, two decimals): ``converged at <T> s`` and
+        ``converged by <factor T> s`` (shares of the map's runs), and the counts of
+        ``diverged``, ``singular``, ``stalled`` and of runs still ``not settled`` at the
+        longer horizon.
+
+    Examples
+    --------
+    >>> t = point_at_horizon([0.5], n=2, system="continuous")
+    >>> list(t.columns)[:2]
+    ['converged at 15 s', 'converged by 60 s']
+    """
+    import pandas as pd
+
+    spec = MAPS["point"]
+    late_t = f"{factor * spec.duration:g}"
+    rows = {}
+    for k0 in k0s:
+        opt = Options(controller="repaired", repaired=Repaired(k0=k0), **options)
+        table = region_map("point", n=n, options=opt)
+        verdict = map_verdict(table)
+        ns = int((table["kind"] == "not settled").sum())
+        cv = list(longer_horizon(table, "point", opt, n=n, factor=factor).values())[1] \
+            if ns else 0
+        rows[f"{k0:.2f}"] = {f"converged at {spec.duration:g} s": verdict["converged"],
+                             f"converged by {late_t} s": verdict["converged"] + cv / len(table),
+                             **{k: verdict[k] for k in _FAILURES},
+                             f"not settled at {late_t} s": ns - cv}
+    return pd.DataFrame(rows).T.rename_axis("k0")

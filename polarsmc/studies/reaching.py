@@ -20,7 +20,7 @@ from ..sim.simulate import simulate
 from .repair import reaching_residual
 
 __all__ = ["reaching_summary", "reaching_table", "reaching_escape", "lyapunov_rise_table",
-           "reaching_until_flip", "layer_return"]
+           "reaching_until_flip", "layer_return", "growth_bound_along"]
 
 
 def _relative_error(res) -> float:
@@ -259,3 +259,68 @@ def layer_return(result, run: int = 0, layer: float = 0.05) -> dict:
     return {"index": reach, "t_reach": float(result.time[reach]),
             "back_up": float(s_abs[reach:].max()),
             "t_back": float(result.time[reach + np.argmax(s_abs[reach:])])}
+
+
+def growth_bound_along(result, run: int = 0, *, k0: float | None = None) -> dict:
+    """The bound ``|s_theta| <= (|s2| + |Gamma| + sqrt(2) k0 w / 2) / (1 - sqrt(2) k0)``
+    (:func:`~polarsmc.oracles.symbolic.growth_bound`) checked at every recorded instant
+    of a position mode.
+
+    ``Gamma = sin a (k1 rho_e - rho_r_dot) + rho_c cos a (k2 phi_e - phi_r_dot)`` with
+    ``a = phi_c - theta_c``, ``rho_r_dot = v_r cos a_r`` and ``phi_r_dot = -v_r sin a_r /
+    rho_r`` from the recorded reference (the surface (32) negates ``Gamma``, which leaves
+    ``|Gamma|`` unchanged), ``w`` the smoothing width of ``h`` (0 for ``|s_theta|``).  The
+    bound grows linearly in ``rho_c`` while ``s`` is bounded, which is what excludes a
+    finite escape during reaching.
+
+    Parameters
+    ----------
+    result : SimResult
+        A recorded run of the repaired controller (or any law with ``k0 < 1/sqrt(2)``).
+    run : int
+        Which run.
+    k0 : float, optional
+        The ``k0`` the bound is written with (default: the run's own).  A larger one than
+        the run's makes a looser bound; the paper's ``k0 > 1/sqrt(2)`` gives none.
+
+    Returns
+    -------
+    dict
+        ``t`` (the instants used), ``s_theta`` (``|s_theta|`` there), ``bound`` (the
+        bound there), ``holds`` (``|s_theta| <= bound`` at every one, to ``1e-9``
+        relative) and ``ratio`` (the largest ``|s_theta| / bound``).
+
+    Examples
+    --------
+    >>> from polarsmc import Options, scenario, simulate
+    >>> r = simulate(scenario(1, duration=0.5), record_interval=0.01,
+    ...              options=Options(controller="repaired", system="continuous"))
+    >>> growth_bound_along(r)["holds"]
+    True
+    """
+    from ..base.enums import Mode
+    from ..sim.packing import law_gains
+
+    g = result.gains[run]
+    lg = law_gains(g, result.options)
+    k0 = lg.k0 if k0 is None else k0
+    floor = 1.0 - np.sqrt(2.0) * k0
+    if not floor > 0:
+        raise ValueError(f"the bound needs k0 < 1/sqrt(2), got k0={k0}")
+    mode = result["mode"][run]
+    keep = np.isin(mode, (Mode.POSITION, Mode.REVERSE))
+    rc, pc, tc = (result[n][run][keep] for n in ("rho", "phi", "theta"))
+    rr, pr, tr, vr = (result[n][run][keep] for n in ("rho_r", "phi_r", "theta_r", "v_r"))
+    a, ar = pc - tc, pr - tr
+    rr_dot, pr_dot = vr * np.cos(ar), -vr * np.sin(ar) / rr
+    rho_e, phi_e = result["rho_e"][run][keep], result["phi_e"][run][keep]
+    gam = (np.sin(a) * (lg.k1 * rho_e - rr_dot)
+           + rc * np.cos(a) * (lg.k2 * phi_e - pr_dot))
+    s2 = np.abs(result["s2"][run][keep])
+    bound = (s2 + np.abs(gam) + np.sqrt(2.0) * k0 * lg.w_theta / 2) / floor
+    s_theta = np.abs(result["s_theta"][run][keep])
+    ok = np.isfinite(bound) & np.isfinite(s_theta)
+    ratio = s_theta[ok] / bound[ok]
+    return {"t": result.time[keep][ok], "s_theta": s_theta[ok], "bound": bound[ok],
+            "holds": bool(np.all(s_theta[ok] <= bound[ok] * (1 + 1e-9))),
+            "ratio": float(ratio.max()) if ratio.size else np.nan}
