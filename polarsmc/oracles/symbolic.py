@@ -21,7 +21,8 @@ from ..sim.packing import kernel_options, law_gains
 from ..sim.params import Gains, Options, Repaired
 
 __all__ = ["surface_rate", "check_position_law", "input_matrix", "determinant_bound",
-           "domination_obstruction", "sliding_rates", "growth_bound"]
+           "domination_obstruction", "sliding_rates", "growth_bound",
+           "sliding_jacobian"]
 
 
 def _surface(sign2, x_rho, x_phi, s_theta, h, k0, sigma_rho, sigma_phi, rho_c, alpha):
@@ -366,3 +367,69 @@ def growth_bound():
     gronwall = sp.simplify(sp.diff(rho, t) - C * (1 + rho))
     return {"rows": rows, "huber": huber, "margin": margin, "margin_corners": corners,
             "gronwall": gronwall}
+
+
+def sliding_jacobian(kind: str = "M"):
+    """The sliding dynamics on ``s = 0`` inside the layers, linearised at ``e = 0``, in
+    sympy: the Jacobian for the local exponential stability of the repaired law.
+
+    On ``s = 0``, (29) gives the rates ``d rho_e/dt = -k1 rho_e - k0 sigma_rho h - c
+    s_theta sin a``, ``d phi_e/dt = -k2 phi_e - (k0 sigma_phi h + c s_theta cos a) /
+    rho_c`` and ``d theta_e/dt = s_theta - k3 theta_e``, and the second row of the surface
+    ``s_theta + k0 h g2 + c Gamma = 0`` (:func:`growth_bound`) fixes ``s_theta`` as a
+    function of the errors (its slope in ``s_theta`` is ``D > 0``).  Inside the layers the
+    loop is smooth: ``sigma = e / w`` and ``h = s_theta^2 / (2 w_theta) + w_theta / 2``.
+    The robot's ``rho_c = rho_r + rho_e`` and ``a = a_r + phi_e - theta_e``; the
+    reference enters through ``rho_r``, ``a_r = phi_r - theta_r`` and ``v_r`` (``rho_r_dot
+    = v_r cos a_r``, ``phi_r_dot = -v_r sin a_r / rho_r``).  ``e = 0`` with ``s_theta = 0``
+    is an equilibrium (``Gamma = 0`` there by the reference's kinematic identity), and
+    the implicit function theorem gives ``d s_theta / de = -G_e / G_s``.
+
+    Parameters
+    ----------
+    kind : {"M", "N"}
+        The surface (17) (``c = 1``, ``v_r > 0``) or (32) (``c = -1``).
+
+    Returns
+    -------
+    dict
+        ``jacobian`` (3 x 3 sympy matrix in the symbols), ``symbols`` (the ordered list
+        ``rho_r, a_r, v_r, k0, k1, k2, k3, w, w_theta`` of its arguments), ``function``
+        (``jacobian`` lambdified over ``symbols``, returning a NumPy array) and
+        ``equilibrium`` (the field and ``G`` at ``e = 0``, ``s_theta = 0``: four
+        expressions that must simplify to 0).
+
+    Examples
+    --------
+    >>> r = sliding_jacobian("M")
+    >>> [x == 0 for x in r["equilibrium"]]
+    [True, True, True, True]
+    >>> J = r["function"](20.0, 0.0, 5.0, 0.5, 1.0, 1.0, 0.002, 0.05, 0.05)
+    >>> bool(max(np.linalg.eigvals(J).real) < 0)
+    True
+    """
+    import sympy as sp
+
+    rr, ar, vr = sp.symbols("rho_r a_r v_r", real=True)
+    k0, k1, k2, k3, w, wt = sp.symbols("k0 k1 k2 k3 w w_theta", positive=True)
+    re, pe, te, st = sp.symbols("rho_e phi_e theta_e s_theta", real=True)
+    c = 1 if kind == "M" else -1
+    rc, a = rr + re, ar + pe - te
+    rr_dot, pr_dot = vr * sp.cos(ar), -vr * sp.sin(ar) / rr
+    sr, sf = re / w, pe / w
+    h = st ** 2 / (2 * wt) + wt / 2
+    g2 = c * (sp.sin(a) * sr + sp.cos(a) * sf)
+    gam = sp.sin(a) * (k1 * re - rr_dot) + rc * sp.cos(a) * (k2 * pe - pr_dot)
+    G = st + k0 * h * g2 + c * gam
+    field = sp.Matrix([-k1 * re - k0 * sr * h - c * st * sp.sin(a),
+                       -k2 * pe - (k0 * sf * h + c * st * sp.cos(a)) / rc,
+                       st - k3 * te])
+    e = sp.Matrix([re, pe, te])
+    at0 = {re: 0, pe: 0, te: 0, st: 0}
+    ds = -sp.Matrix([G]).jacobian(e) / sp.diff(G, st)
+    jac = (field.jacobian(e) + field.diff(st) * ds).subs(at0)
+    jac = sp.simplify(jac)
+    symbols = [rr, ar, vr, k0, k1, k2, k3, w, wt]
+    equilibrium = [sp.simplify(x.subs(at0)) for x in list(field) + [G]]
+    return {"jacobian": jac, "symbols": symbols, "equilibrium": equilibrium,
+            "function": sp.lambdify(symbols, jac, "numpy")}
