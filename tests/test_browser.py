@@ -194,12 +194,6 @@ VIEWPORT = {"width": 1366, "height": 768}
 KNOWN: dict[tuple[str, str], str] = {
     # lines that notebooks print longer than the column (about 86 characters fit at
     # 1366 px); the fix is to break the print() in two, in that notebook's code
-    ("book/04_theorem1.html", "'exact reading stops in scenarios"):
-        "04's comparison of the readings prints 97 characters",
-    ("book/04_theorem1.html", "'(28) holds on"):
-        "04's Lyapunov check prints 117 characters",
-    ("book/04_theorem1.html", "'kinematic, f = 0: V rises"):
-        "04's Lyapunov shares print 107 characters",
     ("book/08_beyond.html", "'the polar controller tolerates"):
         "08's model-error sweep prints 97 characters",
     ("book/09_region.html", "'1000 runs: continuous"):
@@ -210,9 +204,6 @@ KNOWN: dict[tuple[str, str], str] = {
         "16's provenance line: a 40-digit hash and the tree's state (94 when dirty)",
     ("book/18_environment.html", "numba threads, numpy"):
         "16's platform line, as long as the machine's platform string (91 here)",
-    # a figure with no title, caption or text after it
-    ("book/13_repaired.html", "'alpha = np.linspace(-np.pi, np.pi, 1441)'"):
-        "13's determinant figure: give its cell a myst-nb figure caption",
 }
 #: Of :data:`KNOWN`, the entries whose problem depends on the machine that builds the
 #: book or the state of its tree (a clean tree's line is shorter), so that their absence

@@ -411,8 +411,8 @@ class Repaired:
     the smoothed surface with ``w = 0.05`` (the width of ``Options.boundary_layer``): with
     ``|s_theta|`` the closed loop's solutions are Filippov solutions whose sliding motion
     on ``s_theta = 0`` the reaching argument does not cover, and the continuous system
-    stalls there (Scenario 6 under the disturbance at the bound; a refinement check that
-    leaves only 0.43-0.60 of the cells of a map unchanged); with ``h`` the law is
+    stalls there (Scenario 6 under the disturbance at the bound; refinement checks that
+    leave fewer of a map's cells unchanged, ``benchmarks/repaired.json``); with ``h`` the law is
     continuous, ``ds/dt = -Q s - P sat(s) - A f`` holds at every instant, and the maps
     are as large or larger (``benchmarks/repaired.json``).  The cost: inside the band the
     surface is not (17); it exceeds it by at most ``k0 (w / 2) |g|``.  ``None`` keeps the
@@ -422,11 +422,14 @@ class Repaired:
     ----------
     k0 : float
         Weight of ``|s_theta|`` in the surfaces, ``0 <= k0 < 1/sqrt(2)``
-        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is a round value inside the plateau
-        0 <= k0 <= 0.55 of a sweep of the line map, where every start converges (chapter
-        "A repaired controller"; k0 = 0 included, so the bounded D does the work, and
-        k0 > 0 helps the point map); from 0.6 on, the velocities escape in finite time
-        from some far starts during reaching; at 0.7 a third of the starts fail.
+        (:data:`REPAIRED_K0_MAX`).  The default 0.5 is a round value inside the range
+        of a sweep of the line map where every start converges (chapter "A repaired
+        controller").  k0 = 0, an explicit law with ``A = I``, converges there too, so
+        lowering the paper's k0 does the work there; k0 > 0 helps only the point map.
+        From 0.6 on some far starts cross the default ``Options.diverge_bound`` in a
+        transient during reaching: in continuous time they converge with a higher
+        guard (no finite escape is possible during reaching while ``rho_c > 0``), at
+        1 kHz they diverge.
     smooth_width : float or None
         A finite number ``> 0`` (default 0.05): the width ``w`` of the smoothed
         ``h(s_theta)``; ``None``: the surfaces' ``|s_theta|``.
