@@ -21,7 +21,8 @@ from ..sim.packing import kernel_options, law_gains
 from ..sim.params import Gains, Options, Repaired
 
 __all__ = ["surface_rate", "check_position_law", "input_matrix", "determinant_bound",
-           "domination_obstruction", "sliding_rates"]
+           "domination_obstruction", "sliding_rates", "growth_bound",
+           "sliding_jacobian"]
 
 
 def _surface(sign2, x_rho, x_phi, s_theta, h, k0, sigma_rho, sigma_phi, rho_c, alpha):
@@ -295,3 +296,140 @@ def sliding_rates(kind: str = "M"):
               xp: (-k0 * sf * h - c * st * sp.cos(a)) / rc}
     return {"solution": sol,
             "residuals": [sp.simplify(sol[x] - stated[x]) for x in (xr, xp)]}
+
+
+def growth_bound():
+    """The step that gives existence during reaching, in sympy: while ``s`` is bounded,
+    the velocities grow at most linearly in ``rho_c``, so ``rho_c`` at most exponentially.
+
+    Four facts, each a residual that must simplify to 0 or an expression that must be
+    non-negative:
+
+    * the rows of (17) along the kinematics (11), (12): ``s1 = v_c + k0 h g1 + Gamma1``
+      and ``s2 = s_theta + k0 h g2 + Gamma`` with ``Gamma = sin a (k1 rho_e - rho_r_dot)
+      + rho_c cos a (k2 phi_e - phi_r_dot)`` and ``Gamma1 = cos a (k1 rho_e -
+      rho_r_dot) - rho_c sin a (k2 phi_e - phi_r_dot)`` (``a = phi_c - theta_c``): the
+      kinematic identity ``cos a rho_c_dot - rho_c sin a phi_c_dot = v_c`` and ``sin a
+      rho_c_dot + rho_c cos a phi_c_dot = 0`` does the work;
+    * the smoothed ``h`` (:func:`~polarsmc.laws.surfaces.abs_smooth`) lies between
+      ``|x|`` and ``|x| + w/2``: inside its band ``h - |x| = (|x| - w)^2 / (2 w)``;
+    * hence, with ``|g2| <= sqrt(2)`` and ``k0 < 1/sqrt(2)``, ``|s_theta + k0 g2 h| >=
+      (1 - sqrt(2) k0) |s_theta| - sqrt(2) k0 w / 2``, i.e. ``|s_theta| <= (|s2| +
+      |Gamma| + sqrt(2) k0 w / 2) / (1 - sqrt(2) k0)``: the ``margin`` entry is the
+      difference of the two sides of the first inequality, non-negative;
+    * Gronwall: ``rho(t) = (1 + rho0) exp(C t) - 1`` solves ``rho_dot = C (1 + rho)``,
+      the bound on ``rho_c_dot = v_c cos a`` once ``|v_c| <= C (1 + rho_c)``.
+
+    Returns
+    -------
+    dict
+        ``rows`` (two residuals of the rows' identities), ``huber`` (the residual of the
+        band identity), ``margin`` (``|s_theta + k0 g2 h|`` minus the lower bound, written
+        with ``|s_theta| = x >= 0``, ``g2 = -c``, ``c`` in ``[0, sqrt(2)]``, ``h = x + d``,
+        ``d`` in ``[0, w/2]``: bilinear in ``c`` and ``d``, so least at a corner of that
+        box), ``margin_corners`` (its values at the four corners, each of which must be
+        ``>= 0`` for ``k0, w, x >= 0``), and
+        ``gronwall`` (the residual of the ODE).
+
+    Examples
+    --------
+    >>> r = growth_bound()
+    >>> [sp == 0 for sp in r["rows"]], r["huber"] == 0, r["gronwall"] == 0
+    ([True, True], True, True)
+    """
+    import sympy as sp
+
+    rc, pc, tc, v, rr, pr, tr, vr = sp.symbols("rho_c phi_c theta_c v_c rho_r phi_r "
+                                                "theta_r v_r", real=True)
+    k0, k1, k2, h, st = sp.symbols("k0 k1 k2 h s_theta", real=True)
+    sr, sf = sp.symbols("sigma_rho sigma_phi", real=True)
+    a, ar = pc - tc, pr - tr
+    rr_dot, pr_dot = vr * sp.cos(ar), -vr * sp.sin(ar) / rr
+    x_rho = v * sp.cos(a) - rr_dot + k1 * (rc - rr)
+    x_phi = -v * sp.sin(a) / rc - pr_dot + k2 * (pc - pr)
+    s = _surface(1, x_rho, x_phi, st, h, k0, sr, sf, rc, a)
+    g1 = sp.cos(a) * sr - sp.sin(a) * sf
+    g2 = sp.sin(a) * sr + sp.cos(a) * sf
+    gam = sp.sin(a) * (k1 * (rc - rr) - rr_dot) + rc * sp.cos(a) * (k2 * (pc - pr) - pr_dot)
+    gam1 = sp.cos(a) * (k1 * (rc - rr) - rr_dot) - rc * sp.sin(a) * (k2 * (pc - pr) - pr_dot)
+    rows = [sp.simplify(s[0] - (v + k0 * h * g1 + gam1)),
+            sp.simplify(s[1] - (st + k0 * h * g2 + gam))]
+    x, w = sp.symbols("x w", positive=True)
+    huber = sp.simplify(x ** 2 / (2 * w) + w / 2 - x - (x - w) ** 2 / (2 * w))
+    c, d = sp.symbols("c d", nonnegative=True)
+    # the worst case of |x + k0 g2 h| >= x - k0 |g2| h is g2 = -c, h = x + d:
+    margin = sp.expand((x - k0 * c * (x + d))
+                       - ((1 - sp.sqrt(2) * k0) * x - sp.sqrt(2) * k0 * w / 2))
+    corners = [sp.simplify(margin.subs({c: cc, d: dd}))
+               for cc in (0, sp.sqrt(2)) for dd in (0, w / 2)]
+    t, C, r0 = sp.symbols("t C rho0", nonnegative=True)
+    rho = (1 + r0) * sp.exp(C * t) - 1
+    gronwall = sp.simplify(sp.diff(rho, t) - C * (1 + rho))
+    return {"rows": rows, "huber": huber, "margin": margin, "margin_corners": corners,
+            "gronwall": gronwall}
+
+
+def sliding_jacobian(kind: str = "M"):
+    """The sliding dynamics on ``s = 0`` inside the layers, linearised at ``e = 0``, in
+    sympy: the Jacobian for the local exponential stability of the repaired law.
+
+    On ``s = 0``, (29) gives the rates ``d rho_e/dt = -k1 rho_e - k0 sigma_rho h - c
+    s_theta sin a``, ``d phi_e/dt = -k2 phi_e - (k0 sigma_phi h + c s_theta cos a) /
+    rho_c`` and ``d theta_e/dt = s_theta - k3 theta_e``, and the second row of the surface
+    ``s_theta + k0 h g2 + c Gamma = 0`` (:func:`growth_bound`) fixes ``s_theta`` as a
+    function of the errors (its slope in ``s_theta`` is ``D > 0``).  Inside the layers the
+    loop is smooth: ``sigma = e / w`` and ``h = s_theta^2 / (2 w_theta) + w_theta / 2``.
+    The robot's ``rho_c = rho_r + rho_e`` and ``a = a_r + phi_e - theta_e``; the
+    reference enters through ``rho_r``, ``a_r = phi_r - theta_r`` and ``v_r`` (``rho_r_dot
+    = v_r cos a_r``, ``phi_r_dot = -v_r sin a_r / rho_r``).  ``e = 0`` with ``s_theta = 0``
+    is an equilibrium (``Gamma = 0`` there by the reference's kinematic identity), and
+    the implicit function theorem gives ``d s_theta / de = -G_e / G_s``.
+
+    Parameters
+    ----------
+    kind : {"M", "N"}
+        The surface (17) (``c = 1``, ``v_r > 0``) or (32) (``c = -1``).
+
+    Returns
+    -------
+    dict
+        ``jacobian`` (3 x 3 sympy matrix in the symbols), ``symbols`` (the ordered list
+        ``rho_r, a_r, v_r, k0, k1, k2, k3, w, w_theta`` of its arguments), ``function``
+        (``jacobian`` lambdified over ``symbols``, returning a NumPy array) and
+        ``equilibrium`` (the field and ``G`` at ``e = 0``, ``s_theta = 0``: four
+        expressions that must simplify to 0).
+
+    Examples
+    --------
+    >>> r = sliding_jacobian("M")
+    >>> [x == 0 for x in r["equilibrium"]]
+    [True, True, True, True]
+    >>> J = r["function"](20.0, 0.0, 5.0, 0.5, 1.0, 1.0, 0.002, 0.05, 0.05)
+    >>> bool(max(np.linalg.eigvals(J).real) < 0)
+    True
+    """
+    import sympy as sp
+
+    rr, ar, vr = sp.symbols("rho_r a_r v_r", real=True)
+    k0, k1, k2, k3, w, wt = sp.symbols("k0 k1 k2 k3 w w_theta", positive=True)
+    re, pe, te, st = sp.symbols("rho_e phi_e theta_e s_theta", real=True)
+    c = 1 if kind == "M" else -1
+    rc, a = rr + re, ar + pe - te
+    rr_dot, pr_dot = vr * sp.cos(ar), -vr * sp.sin(ar) / rr
+    sr, sf = re / w, pe / w
+    h = st ** 2 / (2 * wt) + wt / 2
+    g2 = c * (sp.sin(a) * sr + sp.cos(a) * sf)
+    gam = sp.sin(a) * (k1 * re - rr_dot) + rc * sp.cos(a) * (k2 * pe - pr_dot)
+    G = st + k0 * h * g2 + c * gam
+    field = sp.Matrix([-k1 * re - k0 * sr * h - c * st * sp.sin(a),
+                       -k2 * pe - (k0 * sf * h + c * st * sp.cos(a)) / rc,
+                       st - k3 * te])
+    e = sp.Matrix([re, pe, te])
+    at0 = {re: 0, pe: 0, te: 0, st: 0}
+    ds = -sp.Matrix([G]).jacobian(e) / sp.diff(G, st)
+    jac = (field.jacobian(e) + field.diff(st) * ds).subs(at0)
+    jac = sp.simplify(jac)
+    symbols = [rr, ar, vr, k0, k1, k2, k3, w, wt]
+    equilibrium = [sp.simplify(x.subs(at0)) for x in list(field) + [G]]
+    return {"jacobian": jac, "symbols": symbols, "equilibrium": equilibrium,
+            "function": sp.lambdify(symbols, jac, "numpy")}
