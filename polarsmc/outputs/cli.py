@@ -282,7 +282,12 @@ def _parser() -> _Parser:
     sw.add_argument("--rtol", type=_number, default=o.rtol,
                     help=f"continuous system ({o.rtol:g})")
     sw.add_argument("--early-exit", type=_number, default=o.early_exit,
-                    help="stop a run once settled this long (s); off by default")
+                    help="stop a run once its errors are within tolerance this long (s); "
+                         "off by default")
+    sw.add_argument("--settle", type=_width_or_none, default=SETTLE, action=_Given,
+                    help="continuous system: stop a run once it is settled for good this "
+                         "long (s), verdicts unchanged (polarsmc.simulate's settle), or "
+                         f"'none' to run every case to the horizon ({SETTLE:g})")
     sw.add_argument("--out", type=Path, required=True,
                     help="the table: .parquet (pyarrow) or .csv")
     sw.add_argument("--workers", type=_count, default=1, action=_Given,
@@ -609,6 +614,10 @@ def _process_pool(workers: int):
 #: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
 #: core is what numba's compiled loop can use; more only share the cores).
 MAX_WORKERS = 61
+#: ``sweep``'s default ``--settle`` (s): a map needs each run's verdict only, and the
+#: refinement check (benchmarks/settle.py, tests/test_continuous.py) finds the verdicts
+#: of runs stopped after this dwell identical to those of runs to the horizon.
+SETTLE = 0.5
 
 #: Memory one run of a sweep holds while the map's cases and summary rows are built and
 #: tabulated (bytes): its Case and grid row measured 8.5 kB (tracemalloc, map_cases), and
@@ -655,6 +664,16 @@ def _short(n: int) -> str:
     return text if len(text) <= 12 else f"{text[0]}.{text[1:3]}e+{len(text) - 1}"
 
 
+def _settle(args):
+    """``--settle``: on by default for the continuous system; the sampled one runs every
+    case to the horizon, and refuses the flag."""
+    if args.system == "continuous":
+        return args.settle
+    if _given(args, "settle") and args.settle is not None:
+        raise UsageError("--settle needs --system continuous")
+    return None
+
+
 def _sweep(args) -> int:
     from .files import atomic_file
     from ..studies.regions import map_verdict, region_map
@@ -686,7 +705,7 @@ def _sweep(args) -> int:
             table = region_map(args.map, n=args.grid, headings=args.headings,
                                options=options, executor=executor, chunk=args.chunk,
                                progress=None if bar is None else bar.update,
-                               actuators=actuators)
+                               actuators=actuators, settle=_settle(args))
     finally:
         if bar is not None:
             bar.close()

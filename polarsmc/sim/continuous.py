@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 from .actuators import actuate, bounded_rate, clamp
-from ..base.enums import Status
+from ..base.enums import Mode, Status
 from ..model.kinematics import cartesian_rates, wrap_angle
 from .sampled import _control, _finite_and_bounded, _input_fails, _instant, _law_gains, \
     _settled_long_enough, _stop, _tally
@@ -30,7 +30,7 @@ from .plant import DOPRI5, embedded_rk
 from .registry import state_project, state_rate
 from ..model.reference import reference_step
 
-__all__ = ["closed_loop_rhs", "run_continuous_block"]
+__all__ = ["closed_loop_rhs", "reference_clear", "run_continuous_block"]
 
 #: Smallest step the controller accepts before the run ends with status "stalled" (s).
 H_MIN = 1e-10
@@ -44,6 +44,10 @@ STEP_BUDGET = 100_000
 #: spend its whole budget there.
 H_CRAWL = 1e-5
 CRAWL_STEPS = 2_000
+#: A settled run stops early (``simulate(settle=...)``) only while the reference's path
+#: for the rest of the horizon keeps at least this far from the origin (m), where the
+#: polar coordinates are singular and a run that tracked well can fail.
+CLEARANCE = 1.0
 
 
 @njit(cache=True, inline="always")
@@ -116,9 +120,72 @@ def _step_limit(t, t_stop, st, v_r, rec_dt, opt, seg_t, n_seg):
     return limit
 
 
+@njit(cache=True)
+def reference_clear(x_r, y_r, theta_r, v_r, omega_r, duration, clearance):
+    """Whether the reference, moving with constant ``(v_r, omega_r)`` from ``(x_r, y_r,
+    theta_r)`` along (12) for ``duration`` s, keeps at least ``clearance`` from the
+    origin: exactly on a line, by the circle's whole distance ``| |c| - |R| |`` from the
+    origin on an arc (a lower bound).
+
+    Examples
+    --------
+    >>> reference_clear(1.0, 0.0, 0.0, 5.0, 0.0, 10.0, 0.5)     # moving away
+    True
+    >>> reference_clear(-5.0, 0.1, 0.0, 5.0, 0.0, 10.0, 0.5)    # passes 0.1 m away
+    False
+    >>> reference_clear(-5.0, 0.1, 0.0, 5.0, 0.0, 0.5, 0.5)     # ... but not yet
+    True
+    """
+    if math.sqrt(x_r * x_r + y_r * y_r) < clearance:
+        return False
+    if omega_r == 0.0:
+        d_x = math.cos(theta_r) * math.copysign(1.0, v_r)
+        d_y = math.sin(theta_r) * math.copysign(1.0, v_r)
+        s = min(max(-(x_r * d_x + y_r * d_y), 0.0), abs(v_r) * duration)
+        p_x, p_y = x_r + s * d_x, y_r + s * d_y
+        return math.sqrt(p_x * p_x + p_y * p_y) >= clearance
+    radius = v_r / omega_r
+    c_x, c_y = x_r - radius * math.sin(theta_r), y_r + radius * math.cos(theta_r)
+    return abs(math.sqrt(c_x * c_x + c_y * c_y) - abs(radius)) >= clearance
+
+
+@njit(cache=True, inline="always")
+def _calm(sig, mode, v_r, omega_r, opt):
+    """The conditions of a settled run at one instant besides its errors: no controller
+    states of its own, no actuator bound active, the speeds within the settling
+    tolerances per second of the reference's, the sliding variables inside the boundary
+    layer, and a mode the supervisor keeps (the position mode behind a moving reference,
+    the heading mode at a still one, while the distance stays below ``exit_distance``)."""
+    if opt.n_states > 0 or sig.saturated > 0.0:
+        return False
+    if abs(sig.v - v_r) > opt.settle_distance or \
+            abs(sig.omega - omega_r) > opt.settle_heading:
+        return False
+    if max(abs(sig.s1), abs(sig.s2), abs(sig.s_theta)) > opt.width:
+        return False
+    still = abs(v_r) <= opt.still_speed
+    if mode == Mode.HEADING:
+        return still and opt.settle_distance < opt.exit_distance
+    return not still and (mode == Mode.POSITION or mode == Mode.REVERSE)
+
+
+@njit(cache=True, inline="always")
+def _settled_for_good(tally, t, calm_since, settle, horizon, v_r, omega_r, st, seg_t, n_seg):
+    """``simulate(settle=...)``: errors within tolerance and :func:`_calm` for ``settle``
+    s, the reference's velocity constant and its path clear of the origin
+    (:func:`reference_clear`) to the horizon."""
+    since = max(tally.unsettled_distance, tally.unsettled_heading, calm_since)
+    if not (t > 0.0 and t - since >= settle):
+        return False
+    for m in range(1, n_seg):
+        if t < seg_t[m] < horizon:
+            return False                      # the reference's velocity changes ahead
+    return reference_clear(st.x_r, st.y_r, st.theta_r, v_r, omega_r, horizon - t, CLEARANCE)
+
+
 @njit(cache=True, inline="always")
 def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t, seg_v,
-                    seg_w, n_seg, dist, tally, rec, final):
+                    seg_w, n_seg, dist, tally, rec, final, settle):
     st = state[i]
     law_gains = _law_gains(gains[i])
     dt = opt.dt
@@ -133,6 +200,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
     tiny = 1e-9 * dt
     budget = STEP_BUDGET + 10 * n_steps
     crawl = 0
+    calm_since = st.t                         # counted afresh in each block
     while not st.done:
         t = st.t
         last = t >= horizon - tiny
@@ -150,7 +218,11 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
                 rec[i, j] = final[i]
         if _input_fails(st, t, u1, u2, det, mode, opt):
             return
-        if last or _settled_long_enough(tally[i], t, opt):
+        if settle > 0.0 and not _calm(final[i], mode, v_r, omega_r, opt):
+            calm_since = t
+        if last or _settled_long_enough(tally[i], t, opt) or settle > 0.0 and \
+                _settled_for_good(tally[i], t, calm_since, settle, horizon, v_r, omega_r, st,
+                                  seg_t[i], n_seg[i]):
             _tally(tally[i], t, dt, True, mode, distance, final[i], st.v, st.omega, u1, u2,
                    opt)
             st.done = True
@@ -205,10 +277,12 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
 
 @njit(cache=True, parallel=True)
 def run_continuous_block(k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t,
-                         seg_v, seg_w, n_seg, dist, tally, rec, final):
+                         seg_v, seg_w, n_seg, dist, tally, rec, final, settle):
     """Advance every run of the continuous system from its current instant to the end of
     the block of disturbance periods ``k_start .. k_stop`` (arguments as for
-    :func:`polarsmc.sim.sampled.run_block`)."""
+    :func:`polarsmc.sim.sampled.run_block`); ``settle > 0`` (s) stops a run once it has been
+    settled for good for that long (:func:`_settled_for_good`; the dwell of the
+    conditions besides the errors is counted afresh in each block)."""
     for i in prange(state.shape[0]):
         _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t,
-                        seg_v, seg_w, n_seg, dist, tally, rec, final)
+                        seg_v, seg_w, n_seg, dist, tally, rec, final, settle)

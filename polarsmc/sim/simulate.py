@@ -40,7 +40,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
              disturbance: Disturbance | None = None, seed=0, duration: float | None = None,
              record_interval: float | None = 0.01, block: int = 2000,
              limits: arguments.Limits | None = None, robot: Robot | None = None,
-             actuators: Actuators | None = None) -> SimResult:
+             actuators: Actuators | None = None, settle: float | None = None) -> SimResult:
     """Simulate the closed loop of Table I for one case or a batch of cases.
 
     Parameters
@@ -82,6 +82,19 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         in the paper.  The records keep the commanded input (``u1``, ``u2``) and the
         applied one (``u1_applied``, ``u2_applied``); a case whose initial velocity is
         beyond a bound is refused.
+    settle : float, optional
+        For maps and sweeps that need only each run's verdict: stop a run (status
+        ``"ok"``) once it has been settled for good for ``settle`` s.  Settled means
+        within ``settle_distance`` and ``settle_heading`` of the reference, with speeds
+        within those tolerances per second of the reference's, the sliding variables
+        inside the boundary layer, no actuator bound active and a mode the supervisor
+        keeps; for good means that nothing ahead can move it: no disturbance (the kind
+        must be ``"none"``), no change of the reference's velocity before the horizon,
+        and the reference's path kept clear of the origin by
+        :data:`~polarsmc.sim.continuous.CLEARANCE`.  A controller with states of its own
+        never stops early.  Needs ``system="continuous"``.  Default ``None``: every run
+        goes to the horizon, whatever ``Options.early_exit`` (which stops on the errors
+        alone) says.
 
     Returns
     -------
@@ -136,6 +149,13 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         supervised = " or ".join(repr(n) for n, s in REGISTRY.items() if s.supervised)
         raise ParameterError("disturbance kind 'worst' is defined by the paper's sliding "
                              f"variables; it needs controller={supervised}")
+    if settle is not None:
+        settle = check_positive("settle", settle)
+        if options.system != "continuous":
+            raise ParameterError("settle needs system='continuous'")
+        if disturbance.kind != "none":
+            raise ParameterError("settle needs disturbance kind 'none': a disturbance "
+                                 "ahead could move a settled run")
     opt = kernel_options(options, switching, disturbance, robot=robot, actuators=actuators)
     kernel = run_continuous_block if options.system == "continuous" else run_block
     tally = empty_tally(n)
@@ -149,8 +169,12 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
         draws.fill(dist, k, m)
-        kernel(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
-               n_seg, dist, tally, rec, final)
+        if kernel is run_block:
+            kernel(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
+                   n_seg, dist, tally, rec, final)
+        else:
+            kernel(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
+                   n_seg, dist, tally, rec, final, 0.0 if settle is None else settle)
         k = k_stop + 1
 
     time = np.arange(n_rec) * (rec_every * dt) if n_rec else np.zeros(0)

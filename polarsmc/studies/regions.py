@@ -128,7 +128,7 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
 def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | None = None,
                gains: Gains | None = None, tolerance: Tolerance = CONVERGED, seed=0,
                executor=None, chunk: int = 2000, cells=None, progress=None,
-               actuators: Actuators | None = None):
+               actuators: Actuators | None = None, settle: float | None = None):
     """Run map ``name`` and tabulate every run's outcome (no disturbance: the map is of
     the closed loop itself).
 
@@ -159,6 +159,9 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
         Called with the number of runs finished after each chunk.
     actuators : Actuators, optional
         Bounds of the actuators (default none).
+    settle : float, optional
+        Stop each run once it has been settled for good this long (s), for the verdict
+        alone (see :func:`~polarsmc.sim.simulate.simulate`); default: to the horizon.
 
     Returns
     -------
@@ -177,7 +180,8 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
         grid = grid.iloc[cells]
     summary = parallel_summary(cases, executor=executor, chunk=chunk, seed=seed,
                                options=options, gains=gains, progress=progress,
-                               disturbance=Disturbance(kind="none"), actuators=actuators)
+                               disturbance=Disturbance(kind="none"), actuators=actuators,
+                               settle=settle)
     summary.index = grid.index
     table = grid.join(summary.drop(columns=["run"]))
     table["rho0"] = [c.robot.rho for c in cases]
