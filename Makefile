@@ -72,6 +72,7 @@ test: $(BOOK)
 bench: venv
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/continuous.py
+	$(BIN)/python benchmarks/settle.py
 	$(BIN)/python benchmarks/book.py
 
 # the simulator's speed beside another commit's: make bench-compare REV=HEAD~1

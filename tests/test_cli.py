@@ -168,3 +168,26 @@ def test_reproduce_animate_refuses_a_scenario_that_does_not_exist(tmp_path, bad)
     assert done.returncode == 2 and "--animate" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "o").exists()
+
+
+def test_sweep_settle_stops_runs_early_with_the_same_verdicts(tmp_path, capsys):
+    import pandas as pd
+
+    from polarsmc.outputs.cli import SETTLE
+
+    tables, verdicts = [], []
+    for extra in ([], ["--settle", str(SETTLE)]):
+        out = tmp_path / f"m{len(extra)}.parquet"
+        code, printed, err = run_cli(["sweep", "--map", "line", "--grid", "3", "--headings",
+                                      "2", "--no-progress", "--out", str(out)] + extra,
+                                     capsys)
+        assert code == 0, err
+        verdicts.append(json.loads(printed))
+        tables.append(pd.read_parquet(out))
+    full, early = tables
+    assert verdicts[0] == verdicts[1]
+    assert (full["kind"] == early["kind"]).all()
+    assert (early["t_end"] < full["t_end"]).any()        # some runs did stop early
+    code, _, err = run_cli(["sweep", "--map", "line", "--grid", "2", "--system", "sampled",
+                            "--settle", "0.5", "--out", str(tmp_path / "s.csv")], capsys)
+    assert code == 2 and "--settle needs --system continuous" in err

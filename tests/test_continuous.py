@@ -94,3 +94,67 @@ def test_exact_reading_stops_in_continuous_time_too():
     r = simulate(scenarios([2, 4]), options=Options(system="continuous", derivative="exact"),
                  disturbance=NO_DIST, record_interval=None)
     assert [s != "ok" for s in r.status] == [True, True]
+
+
+# -- simulate(settle=...): runs stopped once settled for good, verdicts unchanged --------
+
+def _map_verdicts(name, settle, n=7, headings=4):
+    from polarsmc.studies.regions import region_map
+
+    table = region_map(name, n=n, headings=headings, options=CONT, settle=settle)
+    return table["kind"].to_numpy(), table["t_end"].to_numpy(), table["solver_steps"].sum()
+
+
+@pytest.mark.parametrize("name", ["line", "circle", "point"])
+def test_settled_runs_stop_early_with_the_verdicts_of_runs_to_the_horizon(name):
+    from polarsmc.outputs.cli import SETTLE
+    from polarsmc.studies.regions import MAPS
+
+    full, t_full, steps_full = _map_verdicts(name, None)
+    early, t_early, steps_early = _map_verdicts(name, SETTLE)
+    assert (early == full).all(), np.flatnonzero(early != full)
+    stopped = t_early < MAPS[name].duration - 1e-9
+    # the check has something to check: converged runs stopped early, and saved steps
+    assert stopped[full == "converged"].any() and steps_early < steps_full
+    assert (t_full[~stopped] == t_early[~stopped]).all()
+
+
+def test_settle_needs_a_run_that_nothing_ahead_can_move():
+    case = scenario(1)
+    with pytest.raises(ParameterError, match="disturbance kind 'none'"):
+        simulate(case, options=CONT, settle=0.5, duration=1.0)
+    with pytest.raises(ParameterError, match="system='continuous'"):
+        simulate(case, disturbance=NO_DIST, settle=0.5, duration=1.0)
+    with pytest.raises(ParameterError, match="settle"):
+        simulate(case, options=CONT, disturbance=NO_DIST, settle=0.0, duration=1.0)
+    # Scenario 1 settles in about 3 s; a change of the reference's velocity at 8 s keeps
+    # it running past 8 s, and a dwell longer than what is left to the horizon
+    from polarsmc import Reference
+
+    ref = case.reference
+    turn = Reference(ref.start, times=(0.0, 8.0), v=(ref.v[0], ref.v[0]),
+                     omega=(0.0, 1.0))
+    r = simulate([case, Case(turn, case.robot), case], options=CONT, disturbance=NO_DIST,
+                 record_interval=None, duration=10.0, settle=None)
+    s = simulate([case, Case(turn, case.robot)], options=CONT, disturbance=NO_DIST,
+                 record_interval=None, duration=10.0, settle=0.5)
+    assert (r.t_end > 10.0 - 1e-9).all()
+    assert s.t_end[0] < 5.0 and s.t_end[1] > 8.0      # not before the turn
+    assert s.summary()["position_error"][0] <= CONVERGED.distance
+    late = simulate(case, options=CONT, disturbance=NO_DIST, record_interval=None,
+                    duration=10.0, settle=9.0)
+    assert late.t_end[0] == r.t_end[0]
+
+
+def test_a_reference_that_passes_the_origin_is_not_clear():
+    from polarsmc.sim.continuous import reference_clear
+
+    # a line 0.3 m from the origin, reached after 2 s at 5 m/s
+    assert not reference_clear(-10.0, 0.3, 0.0, 5.0, 0.0, 3.0, 1.0)
+    assert reference_clear(-10.0, 0.3, 0.0, 5.0, 0.0, 1.5, 1.0)
+    assert reference_clear(-10.0, 0.3, 0.0, -5.0, 0.0, 3.0, 1.0)   # backwards: away
+    assert reference_clear(-10.0, 3.0, 0.0, 5.0, 0.0, 30.0, 1.0)
+    # a circle of radius 2 about (0, 2.5) passes 0.5 m from the origin; about (0, 5), 3 m
+    assert not reference_clear(0.0, 0.5, 0.0, 2.0, 1.0, 10.0, 1.0)
+    assert reference_clear(0.0, 3.0, 0.0, 2.0, 1.0, 10.0, 1.0)
+    assert not reference_clear(0.5, 0.0, 0.0, 0.0, 0.0, 10.0, 1.0)    # still, too close

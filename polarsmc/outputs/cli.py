@@ -284,10 +284,11 @@ def _parser() -> _Parser:
     sw.add_argument("--early-exit", type=_number, default=o.early_exit,
                     help="stop a run once its errors are within tolerance this long (s); "
                          "off by default")
-    sw.add_argument("--settle", type=_width_or_none, default=SETTLE, action=_Given,
+    sw.add_argument("--settle", type=_width_or_none, default=None,
                     help="continuous system: stop a run once it is settled for good this "
-                         "long (s), verdicts unchanged (polarsmc.simulate's settle), or "
-                         f"'none' to run every case to the horizon ({SETTLE:g})")
+                         "long (s), for the verdict alone (polarsmc.simulate's settle; "
+                         f"{SETTLE:g} s leaves every verdict unchanged in "
+                         "benchmarks/settle.py); off by default")
     sw.add_argument("--out", type=Path, required=True,
                     help="the table: .parquet (pyarrow) or .csv")
     sw.add_argument("--workers", type=_count, default=1, action=_Given,
@@ -614,9 +615,9 @@ def _process_pool(workers: int):
 #: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
 #: core is what numba's compiled loop can use; more only share the cores).
 MAX_WORKERS = 61
-#: ``sweep``'s default ``--settle`` (s): a map needs each run's verdict only, and the
-#: refinement check (benchmarks/settle.py, tests/test_continuous.py) finds the verdicts
-#: of runs stopped after this dwell identical to those of runs to the horizon.
+#: The dwell (s) of ``sweep --settle`` that the refinement check (benchmarks/settle.py on
+#: the 50 x 50 x 8 line map, tests/test_continuous.py on small maps) finds leaves every
+#: verdict as it is for runs to the horizon.
 SETTLE = 0.5
 
 #: Memory one run of a sweep holds while the map's cases and summary rows are built and
@@ -665,13 +666,10 @@ def _short(n: int) -> str:
 
 
 def _settle(args):
-    """``--settle``: on by default for the continuous system; the sampled one runs every
-    case to the horizon, and refuses the flag."""
-    if args.system == "continuous":
-        return args.settle
-    if _given(args, "settle") and args.settle is not None:
+    """``--settle`` (the continuous system only)."""
+    if args.settle is not None and args.system != "continuous":
         raise UsageError("--settle needs --system continuous")
-    return None
+    return args.settle
 
 
 def _sweep(args) -> int:
@@ -685,6 +683,7 @@ def _sweep(args) -> int:
     _sweep_within_budget(args)
     _writable_dir(args.out)
     options = _options(args)
+    settle = _settle(args)
     actuators = _actuators(args)
     from ..sim.registry import applies
     from ..model.case import Case
@@ -705,7 +704,7 @@ def _sweep(args) -> int:
             table = region_map(args.map, n=args.grid, headings=args.headings,
                                options=options, executor=executor, chunk=args.chunk,
                                progress=None if bar is None else bar.update,
-                               actuators=actuators, settle=_settle(args))
+                               actuators=actuators, settle=settle)
     finally:
         if bar is not None:
             bar.close()
