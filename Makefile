@@ -71,6 +71,7 @@ test: $(BOOK)
 
 bench: venv
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/cli_floor.py
 	$(BIN)/python benchmarks/continuous.py
 	$(BIN)/python benchmarks/settle.py
 	$(BIN)/python benchmarks/book.py
