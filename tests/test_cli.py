@@ -2,6 +2,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from polarsmc.outputs.cli import main
@@ -191,3 +192,23 @@ def test_sweep_settle_stops_runs_early_with_the_same_verdicts(tmp_path, capsys):
     code, _, err = run_cli(["sweep", "--map", "line", "--grid", "2", "--system", "sampled",
                             "--settle", "0.5", "--out", str(tmp_path / "s.csv")], capsys)
     assert code == 2 and "--settle needs --system continuous" in err
+
+
+def test_run_passes_the_sampled_loop_the_whole_horizon_with_the_same_numbers(capsys):
+    from polarsmc import Disturbance, Options, scenarios, simulate
+    from polarsmc.outputs import cli
+
+    few = cli._block(Options(), 6)["block"]
+    assert few >= 30_001 and cli._block(Options(), 10 ** 6)["block"] == 2000
+    assert cli._block(Options(system="continuous"), 6) == {}
+    code, out, err = run_cli(["run", "--scenario", "all", "--json", "--duration", "5"],
+                             capsys)
+    assert code == 0, err
+    api = simulate(scenarios(), duration=5.0, record_interval=None, block=2000,
+                   disturbance=Disturbance())
+    for row, ref in zip(json.loads(out), api.summary_records()):
+        assert row["position_error"] == ref["position_error"]
+        assert row["heading_error"] == ref["heading_error"]
+    a = simulate(scenarios(), duration=5.0, block=2000)
+    b = simulate(scenarios(), duration=5.0, block=few)
+    np.testing.assert_array_equal(a.signals, b.signals)

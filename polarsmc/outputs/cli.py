@@ -358,6 +358,25 @@ def _fmt(x) -> str:
     return "nan" if x is None else f"{x:.4g}"
 
 
+#: Memory for the disturbance draws of one call into the compiled loop (bytes): ``run``
+#: passes the whole horizon of a few runs in one call.
+RUN_BLOCK_BYTES = 2 ** 24
+
+
+def _block(options, runs: int) -> dict:
+    """``simulate``'s ``block`` for ``run``: for the sampled loop as many control steps
+    as ``RUN_BLOCK_BYTES`` of draws hold (at least ``simulate``'s default).  Each call
+    into the loop ends with its threads meeting, and between calls they wait for Python
+    (measured: the six scenarios' loop in 0.083 s of CPU in one call, 0.144 s in
+    sixteen).  The sampled loop's results do not depend on the block (tests/test_cli.py);
+    the continuous one's steps end at each block's end, so it keeps the default."""
+    from ..sim.simulate import BLOCK
+
+    if options.system != "sampled":
+        return {}
+    return {"block": max(BLOCK, RUN_BLOCK_BYTES // (16 * max(runs, 1)))}
+
+
 def _record_interval(dt: float, duration: float) -> float:
     """10 ms, or the nearest whole number of control periods, within the horizon."""
     n_steps = max(1, round(duration / dt))
@@ -466,6 +485,7 @@ def _run(args) -> int:
     actuators = _actuators(args)
     result = simulate(cases, gains=Gains(k0=args.k0), options=options, disturbance=dist,
                       seed=args.seed, duration=duration, actuators=actuators,
+                      **_block(options, len(cases)),
                       limits=Limits(None, None) if args.no_limits else None,
                       record_interval=(_record_interval(args.dt, duration)
                                        if args.csv is not None else None))

@@ -29,6 +29,9 @@ from .result import SimResult
 
 __all__ = ["Case", "SimResult", "simulate"]
 
+#: ``simulate``'s default ``block``: control steps per call into the compiled loop.
+BLOCK = 2000
+
 
 def _signal_matrix(records: np.ndarray) -> np.ndarray:
     """A SIGNAL record array as a float array with one column per signal."""
@@ -38,7 +41,7 @@ def _signal_matrix(records: np.ndarray) -> np.ndarray:
 def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
              options: Options | None = None, switching: Switching | None = None,
              disturbance: Disturbance | None = None, seed=0, duration: float | None = None,
-             record_interval: float | None = 0.01, block: int = 2000,
+             record_interval: float | None = 0.01, block: int = BLOCK,
              limits: arguments.Limits | None = None, robot: Robot | None = None,
              actuators: Actuators | None = None, settle: float | None = None) -> SimResult:
     """Simulate the closed loop of Table I for one case or a batch of cases.
