@@ -158,3 +158,15 @@ def test_a_reference_that_passes_the_origin_is_not_clear():
     assert not reference_clear(0.0, 0.5, 0.0, 2.0, 1.0, 10.0, 1.0)
     assert reference_clear(0.0, 3.0, 0.0, 2.0, 1.0, 10.0, 1.0)
     assert not reference_clear(0.5, 0.0, 0.0, 0.0, 0.0, 10.0, 1.0)    # still, too close
+
+
+def test_reference_clear_documents_every_argument():
+    import inspect
+
+    from numpydoc.docscrape import NumpyDocString
+
+    from polarsmc.sim.continuous import reference_clear
+
+    doc = NumpyDocString(reference_clear.py_func.__doc__)
+    named = {n.strip() for p in doc["Parameters"] for n in p.name.split(",")}
+    assert named == set(inspect.signature(reference_clear.py_func).parameters)

@@ -125,7 +125,22 @@ def reference_clear(x_r, y_r, theta_r, v_r, omega_r, duration, clearance):
     """Whether the reference, moving with constant ``(v_r, omega_r)`` from ``(x_r, y_r,
     theta_r)`` along (12) for ``duration`` s, keeps at least ``clearance`` from the
     origin: exactly on a line, by the circle's whole distance ``| |c| - |R| |`` from the
-    origin on an arc (a lower bound).
+    origin on an arc (a lower bound, so an arc that never comes near may be refused).
+
+    Parameters
+    ----------
+    x_r, y_r, theta_r : float
+        The reference's posture now (m, rad).
+    v_r, omega_r : float
+        Its velocities, constant over ``duration`` (m/s, rad/s).
+    duration : float
+        How far ahead (s), >= 0.
+    clearance : float
+        The least distance from the origin (m).
+
+    Returns
+    -------
+    bool
 
     Examples
     --------
@@ -280,8 +295,8 @@ def run_continuous_block(k_start, k_stop, n_steps, rec_every, state, gains, opt,
                          seg_v, seg_w, n_seg, dist, tally, rec, final, settle):
     """Advance every run of the continuous system from its current instant to the end of
     the block of disturbance periods ``k_start .. k_stop`` (arguments as for
-    :func:`polarsmc.sim.sampled.run_block`); ``settle > 0`` (s) stops a run once it has been
-    settled for good for that long (:func:`_settled_for_good`; the dwell of the
+    :func:`polarsmc.sim.sampled.run_block`); ``settle > 0`` (s) stops a run once it has
+    been settled for good for that long (:func:`_settled_for_good`; the dwell of the
     conditions besides the errors is counted afresh in each block)."""
     for i in prange(state.shape[0]):
         _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, seg_t,
