@@ -89,7 +89,9 @@ test: $(BOOK)
 
 bench: venv
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/cli_floor.py
 	$(BIN)/python benchmarks/continuous.py
+	$(BIN)/python benchmarks/settle.py
 	$(BIN)/python benchmarks/book.py
 
 # the newcomer's two commands timed from a fresh clone of HEAD (about ten minutes;

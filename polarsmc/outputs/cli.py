@@ -282,7 +282,13 @@ def _parser() -> _Parser:
     sw.add_argument("--rtol", type=_number, default=o.rtol,
                     help=f"continuous system ({o.rtol:g})")
     sw.add_argument("--early-exit", type=_number, default=o.early_exit,
-                    help="stop a run once settled this long (s); off by default")
+                    help="stop a run once its errors are within tolerance this long (s); "
+                         "off by default")
+    sw.add_argument("--settle", type=_width_or_none, default=None,
+                    help="continuous system: stop a run once it is settled for good this "
+                         "long (s), for the verdict alone (polarsmc.simulate's settle; "
+                         f"{SETTLE:g} s leaves every verdict unchanged in "
+                         "benchmarks/settle.py); off by default")
     sw.add_argument("--out", type=Path, required=True,
                     help="the table: .parquet (pyarrow) or .csv")
     sw.add_argument("--workers", type=_count, default=1, action=_Given,
@@ -350,6 +356,25 @@ def _record(row, number):
 
 def _fmt(x) -> str:
     return "nan" if x is None else f"{x:.4g}"
+
+
+#: Memory for the disturbance draws of one call into the compiled loop (bytes): ``run``
+#: passes the whole horizon of a few runs in one call.
+RUN_BLOCK_BYTES = 2 ** 24
+
+
+def _block(options, runs: int) -> dict:
+    """``simulate``'s ``block`` for ``run``: for the sampled loop as many control steps
+    as ``RUN_BLOCK_BYTES`` of draws hold (at least ``simulate``'s default).  Each call
+    into the loop ends with its threads meeting, and between calls they wait for Python
+    (measured: the six scenarios' loop in 0.083 s of CPU in one call, 0.144 s in
+    sixteen).  The sampled loop's results do not depend on the block (tests/test_cli.py);
+    the continuous one's steps end at each block's end, so it keeps the default."""
+    from ..sim.simulate import BLOCK
+
+    if options.system != "sampled":
+        return {}
+    return {"block": max(BLOCK, RUN_BLOCK_BYTES // (16 * max(runs, 1)))}
 
 
 def _record_interval(dt: float, duration: float) -> float:
@@ -460,6 +485,7 @@ def _run(args) -> int:
     actuators = _actuators(args)
     result = simulate(cases, gains=Gains(k0=args.k0), options=options, disturbance=dist,
                       seed=args.seed, duration=duration, actuators=actuators,
+                      **_block(options, len(cases)),
                       limits=Limits(None, None) if args.no_limits else None,
                       record_interval=(_record_interval(args.dt, duration)
                                        if args.csv is not None else None))
@@ -609,6 +635,10 @@ def _process_pool(workers: int):
 #: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
 #: core is what numba's compiled loop can use; more only share the cores).
 MAX_WORKERS = 61
+#: The dwell (s) of ``sweep --settle`` that the refinement check (benchmarks/settle.py on
+#: the 50 x 50 x 8 line map, tests/test_continuous.py on small maps) finds leaves every
+#: verdict as it is for runs to the horizon.
+SETTLE = 0.5
 
 #: Memory one run of a sweep holds while the map's cases and summary rows are built and
 #: tabulated (bytes): its Case and grid row measured 8.5 kB (tracemalloc, map_cases), and
@@ -655,6 +685,13 @@ def _short(n: int) -> str:
     return text if len(text) <= 12 else f"{text[0]}.{text[1:3]}e+{len(text) - 1}"
 
 
+def _settle(args):
+    """``--settle`` (the continuous system only)."""
+    if args.settle is not None and args.system != "continuous":
+        raise UsageError("--settle needs --system continuous")
+    return args.settle
+
+
 def _sweep(args) -> int:
     from .files import atomic_file
     from ..studies.regions import map_verdict, region_map
@@ -666,6 +703,7 @@ def _sweep(args) -> int:
     _sweep_within_budget(args)
     _writable_dir(args.out)
     options = _options(args)
+    settle = _settle(args)
     actuators = _actuators(args)
     from ..sim.registry import applies
     from ..model.case import Case
@@ -686,7 +724,7 @@ def _sweep(args) -> int:
             table = region_map(args.map, n=args.grid, headings=args.headings,
                                options=options, executor=executor, chunk=args.chunk,
                                progress=None if bar is None else bar.update,
-                               actuators=actuators)
+                               actuators=actuators, settle=settle)
     finally:
         if bar is not None:
             bar.close()
