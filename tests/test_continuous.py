@@ -170,3 +170,14 @@ def test_reference_clear_documents_every_argument():
     doc = NumpyDocString(reference_clear.py_func.__doc__)
     named = {n.strip() for p in doc["Parameters"] for n in p.name.split(",")}
     assert named == set(inspect.signature(reference_clear.py_func).parameters)
+
+
+def test_a_run_stopped_by_settle_says_so_in_its_message():
+    from polarsmc import Options, simulate
+    from polarsmc.model.scenarios import scenario
+    from polarsmc.sim.params import Disturbance
+
+    r = simulate(scenario(1), options=Options(system="continuous"),
+                 disturbance=Disturbance(kind="none"), settle=0.5)
+    assert r.status == ["ok"] and r.t_end[0] < r.duration      # it did stop early
+    assert r.message[0].startswith("stopped at t = ") and "settle = 0.5 s" in r.message[0]

@@ -54,6 +54,8 @@ class SimResult:
         The actuator bounds the runs had (:class:`~polarsmc.sim.params.Actuators`).
     robot : Robot
         The robot whose torques the records report.
+    settle : float or None
+        The dwell of ``simulate(settle=...)``'s stop once settled for good, if asked.
     """
 
     time: np.ndarray
@@ -73,6 +75,7 @@ class SimResult:
     names: tuple = field(default=SIGNALS)
     actuators: Actuators = field(default_factory=Actuators)
     robot: Robot = field(default_factory=Robot)
+    settle: float | None = None
 
     @property
     def n_runs(self) -> int:
@@ -100,8 +103,9 @@ class SimResult:
         out = []
         for s, t in zip(self.status, self.t_end):
             if s == Status.OK.label and t < self.duration - 1e-9:
-                out.append(f"stopped at t = {t:g} s, settled for early_exit = "
-                           f"{self.options.early_exit:g} s")
+                how = (f"settle = {self.settle:g} s" if self.settle is not None
+                       else f"early_exit = {self.options.early_exit:g} s")
+                out.append(f"stopped at t = {t:g} s, settled for {how}")
             elif s == Status.OK.label:
                 out.append(f"reached the horizon t = {t:g} s")
             elif s == Status.DIVERGED.label:

@@ -187,7 +187,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
         t_end=state["t_end"].copy(), labels=[c.label for c in cases], cases=cases,
         gains=gains_list, options=options, switching=switching, disturbance=disturbance,
         seeds=seeds, duration=duration, actuators=actuators,
-        robot=Robot() if robot is None else robot)
+        robot=Robot() if robot is None else robot, settle=settle)
 
 
 def _nan_signals(shape) -> np.ndarray:
