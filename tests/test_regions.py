@@ -20,7 +20,11 @@ def test_map_grid_is_centred_on_the_reference_start():
     xr, yr, _ = spec.reference.start.cartesian()
     assert grid["x0"].mean() == pytest.approx(xr) and grid["y0"].mean() == pytest.approx(yr)
     assert grid["x0"].max() - grid["x0"].min() == pytest.approx(2 * spec.half_width)
-    assert sorted(grid["theta0"].unique()) == pytest.approx([0, np.pi / 2, np.pi, 1.5 * np.pi])
+    # half a step off the reference's heading (pi / 4 for the line)
+    assert sorted(grid["theta0"].unique()) == pytest.approx(
+        [0, np.pi / 2, np.pi, 1.5 * np.pi])
+    t_e = sorted(np.mod(grid["theta0"].unique() - spec.reference.start.theta, 2 * np.pi))
+    assert t_e == pytest.approx([np.pi / 4, 3 * np.pi / 4, 5 * np.pi / 4, 7 * np.pi / 4])
     x, y, th = cases[7].robot.cartesian()
     assert (x, y, th) == pytest.approx(tuple(grid.iloc[7]))
 
@@ -50,6 +54,61 @@ def test_progress_counts_every_run(cases):
     seen = []
     parallel_summary(cases, chunk=15, progress=seen.append)
     assert seen == [15, 15, 10]
+
+
+def test_no_start_of_any_map_sits_on_the_wrapped_law_s_discontinuity():
+    """theta_e(0) = pi is where the wrapped law jumps; the unshifted grid (headings
+    k 2 pi / 4) put a quarter of the point map's starts there: the foil."""
+    from polarsmc.model.kinematics import wrap_angle
+    from polarsmc.studies.regions import map_headings
+
+    for name, spec in MAPS.items():
+        for h in (4, 8):
+            t = region_map(name, n=1, headings=h) if h == 4 else map_cases(name, 1, h)[2]
+            theta0 = t["theta0"].to_numpy()
+            t_e = wrap_angle(theta0 - spec.reference.start.theta)
+            assert (np.abs(np.abs(t_e) - np.pi) > 0.1).all(), (name, h)
+            if h == 4:
+                assert np.allclose(t["theta_e0"], t_e)   # as the map records it
+    old = np.arange(4) * (np.pi / 2) - MAPS["point"].reference.start.theta
+    assert np.isclose(np.abs(wrap_angle(old)), np.pi).sum() == 1
+    # nor half a step off 0: that grid would put the line map's starts there
+    off = map_headings(4) - MAPS["line"].reference.start.theta
+    assert np.isclose(np.abs(wrap_angle(off)), np.pi).sum() == 1
+
+
+def test_a_spec_can_fix_the_square_apart_from_the_reference():
+    from dataclasses import replace
+
+    spec = replace(MAPS["line"], name="moved", centre=(10.0, -5.0))
+    _, cases, grid = map_cases(spec, n=3, headings=1)
+    assert grid["x0"].mean() == pytest.approx(10.0) and grid["y0"].mean() == pytest.approx(-5.0)
+    assert all(c.reference == MAPS["line"].reference for c in cases)
+    assert cases[0].label == "moved-0"
+
+
+def test_the_verdict_counts_stalls_as_undetermined_not_as_failures():
+    t = pd.DataFrame({"kind": ["converged", "stalled", "stalled", "diverged", "not settled"],
+                      "rho0": [1.0, 1.0, 9.0, 9.0, 9.0], "D0": [1.0, -1.0, 1.0, 1.0, 1.0]})
+    v = map_verdict(t)
+    assert v["undetermined"] == v["stalled"] == 2
+    assert v["failed"] == pytest.approx(2 / 5) and v["converged"] == pytest.approx(1 / 5)
+    assert v["converged at most"] == pytest.approx(3 / 5)
+    # a stall near the origin is not a failure there; the two far failures are
+    assert v["failed near the origin"] == 0.0 and v["failed farther out"] == pytest.approx(2 / 3)
+    # the foil: the same table with the stalls diverged counts them
+    w = map_verdict(t.replace("stalled", "diverged"))
+    assert w["undetermined"] == 0 and w["failed"] == pytest.approx(4 / 5)
+
+
+def test_headline_map_sets_the_system_and_controller_over_other_options(monkeypatch):
+    import polarsmc.studies.regions as R
+
+    seen = {}
+    monkeypatch.setattr(R, "region_map", lambda name, **kw: seen.update(kw, name=name))
+    R.headline_map("line", "repaired", "sampled", options=Options(derivative="exact"))
+    assert seen["options"] == Options(controller="repaired", derivative="exact")
+    assert (seen["n"], seen["headings"], seen["name"]) == (50, 8, "line")
 
 
 def test_region_map_kinds_and_verdict():

@@ -12,6 +12,9 @@ the slow cells with a longer horizon.
   see where its verdict settles;
 * :func:`longer_horizon`: whether the runs "not settled" at the map's horizon converge
   when given ``factor`` times as long.
+
+A map passes the refinement check when at least :data:`PASS_MARK` of its sampled cells
+keep their outcome (:func:`passes`); the book uses this one mark for every map.
 """
 
 from __future__ import annotations
@@ -23,8 +26,34 @@ from ..sim.simulate import simulate
 from .experiments import CONVERGED, Tolerance
 from .regions import MAPS, map_cases, map_verdict, region_map
 
-__all__ = ["region_maps", "verdict_table", "refinement_cells", "refine_map",
-           "refine_maps", "moved_cells", "longer_horizon", "map_sweep"]
+__all__ = ["PASS_MARK", "passes", "region_maps", "verdict_table", "refinement_cells",
+           "refine_map", "refine_maps", "moved_cells", "longer_horizon", "map_sweep"]
+
+#: The share of a map's refined cells that must keep their outcome for the map to count
+#: as a statement about the system rather than about its integrator: the book's one
+#: pass mark for the refinement check.
+PASS_MARK = 0.95
+
+
+def passes(unchanged) -> bool:
+    """Whether a refinement check passes: at least :data:`PASS_MARK` of the refined
+    cells unchanged.
+
+    Parameters
+    ----------
+    unchanged : float
+        The share of unchanged cells (:func:`refine_map`).
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> passes(PASS_MARK), passes(PASS_MARK - 0.01)
+    (True, False)
+    """
+    return bool(unchanged >= PASS_MARK)
 
 
 def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None = None):
@@ -102,7 +131,7 @@ def refinement_cells(size: int, k: int = 200, seed: int = 1) -> np.ndarray:
     return np.random.default_rng(seed).choice(size, k, replace=False)
 
 
-def refine_map(table, name: str, options, *, n: int, cells):
+def refine_map(table, name, options, *, n: int, cells, headings: int = 4):
     """Re-run ``cells`` of map ``name`` with ``options`` (a finer integrator) and compare
     their outcomes with ``table``'s.
 
@@ -118,6 +147,8 @@ def refine_map(table, name: str, options, *, n: int, cells):
         The map's grid points per side.
     cells : array_like of int
         The cells to re-run (:func:`refinement_cells`).
+    headings : int
+        The map's initial headings.
 
     Returns
     -------
@@ -126,12 +157,12 @@ def refine_map(table, name: str, options, *, n: int, cells):
     unchanged : float
         The share of them whose ``kind`` is the same as in ``table``.
     """
-    refined = region_map(name, n=n, cells=cells, options=options)
+    refined = region_map(name, n=n, headings=headings, cells=cells, options=options)
     before = table.loc[cells, "kind"].to_numpy()
     return refined, float(np.mean(refined["kind"].to_numpy() == before))
 
 
-def refine_maps(tables: dict, finer: dict, *, n: int, cells):
+def refine_maps(tables: dict, finer: dict, *, n: int, cells, headings: int = 4):
     """:func:`refine_map` for every map of ``tables`` whose variant ``finer`` names.
 
     Parameters
@@ -145,6 +176,8 @@ def refine_maps(tables: dict, finer: dict, *, n: int, cells):
         The maps' grid points per side.
     cells : array_like of int
         The cells to re-run.
+    headings : int
+        The maps' initial headings.
 
     Returns
     -------
@@ -157,7 +190,7 @@ def refine_maps(tables: dict, finer: dict, *, n: int, cells):
     for (m, *key), table in tables.items():
         if tuple(key) in finer:
             refined[(m, *key)], unchanged[(m, *key)] = refine_map(
-                table, m, finer[tuple(key)], n=n, cells=cells)
+                table, m, finer[tuple(key)], n=n, cells=cells, headings=headings)
     return refined, unchanged
 
 

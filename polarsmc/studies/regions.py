@@ -6,7 +6,9 @@ A map runs :func:`~polarsmc.studies.experiments.parallel_summary` over a grid of
 positions (a square of half-width ``half_width`` m centred on the reference's start) and
 headings, and tabulates the outcome of every run: converged (within
 :data:`~polarsmc.studies.experiments.CONVERGED` at the end), or failed by kind: ``diverged``,
-``singular``, ``stalled``, or ``not settled`` (finished, but not within tolerance).  It
+``singular``, ``stalled``, or ``not settled`` (finished, but not within tolerance).  A
+stalled run (the adaptive step fell below its floor) shows nothing about the law: its
+outcome is *undetermined*, and :func:`map_verdict` counts it apart from the failures.  It
 also records the sign of the determinant ``D`` at t = 0, the initial ``alpha = phi_c -
 theta_c`` and ``theta_e``, and the distances of the robot and of the reference from the
 origin, so that the failures can be located.
@@ -14,7 +16,7 @@ origin, so that the failures can be located.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,8 +32,14 @@ from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
 from .store import stored
 
-__all__ = ["MapSpec", "MAPS", "HEADLINE", "map_cases", "region_map", "headline_map",
-           "map_verdict"]
+__all__ = ["MapSpec", "MAPS", "HEADLINE", "UNDETERMINED", "FAILURES", "map_spec",
+           "map_headings", "map_cases", "region_map", "headline_map", "map_verdict"]
+
+#: The kinds of run whose outcome says nothing about the law (the integrator stalled).
+UNDETERMINED = ("stalled",)
+#: The kinds of run that did not converge, shown (diverged, singular, outside the
+#: tolerance at the horizon).
+FAILURES = ("diverged", "singular", "not settled")
 
 
 @dataclass(frozen=True)
@@ -51,6 +59,9 @@ class MapSpec:
         Horizon of each run (s).
     description : str
         One line for tables.
+    centre : tuple of float, optional
+        ``(x, y)`` of the square's centre (m); default the reference's start.  A square
+        held fixed while the reference moves (:mod:`~polarsmc.studies.one_factor`).
     """
 
     name: str
@@ -58,6 +69,7 @@ class MapSpec:
     half_width: float
     duration: float
     description: str
+    centre: tuple | None = None
 
 
 def _far_line() -> Reference:
@@ -78,17 +90,71 @@ MAPS = {
 }
 
 
-def map_cases(name: str, n: int = 50, headings: int = 4):
+def map_spec(name) -> MapSpec:
+    """The :class:`MapSpec` that ``name`` names (a key of :data:`MAPS`), or ``name``
+    itself if it is one.
+
+    Parameters
+    ----------
+    name : str or MapSpec
+
+    Returns
+    -------
+    MapSpec
+
+    Examples
+    --------
+    >>> map_spec("line") is MAPS["line"], map_spec(MAPS["point"]).name
+    (True, 'point')
+    """
+    return name if isinstance(name, MapSpec) else MAPS[name]
+
+
+def map_headings(headings: int, theta_r: float = 0.0) -> np.ndarray:
+    """The initial headings of a map: ``theta_r + (k + 1/2) 2 pi / headings`` (mod
+    ``2 pi``), ``k = 0, ..., headings - 1``.
+
+    The starts' heading errors ``theta_e(0)`` are then ``(k + 1/2) 2 pi / headings``,
+    half a step off the grid ``k 2 pi / headings``: for an even ``headings`` none is
+    ``pi``, where the wrapped law is discontinuous.  (Headings ``k pi / 2`` put a
+    quarter of the point map's starts there, ``theta_r = pi / 2``; headings offset from 0
+    rather than from ``theta_r`` would put a quarter of the line map's there,
+    ``theta_r = pi / 4``.)
+
+    Parameters
+    ----------
+    headings : int
+        How many.
+    theta_r : float
+        The reference's initial heading (rad).
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> (map_headings(4) / np.pi).tolist()
+    [0.25, 0.75, 1.25, 1.75]
+    >>> bool(np.isclose(np.abs(map_headings(4, np.pi / 4) - np.pi / 4), np.pi).any())
+    False
+    """
+    steps = (np.arange(headings) + 0.5) * (2 * np.pi / headings)
+    return np.mod(theta_r + steps, 2 * np.pi)
+
+
+def map_cases(name, n: int = 50, headings: int = 4):
     """The runs of map ``name``: ``n`` x ``n`` positions times ``headings`` headings.
 
     Parameters
     ----------
-    name : str
-        A key of :data:`MAPS`.
+    name : str or MapSpec
+        A key of :data:`MAPS`, or a map's :class:`MapSpec`.
     n : int
         Grid points per side.
     headings : int
-        Initial headings, equally spaced from 0.
+        Initial headings, equally spaced and offset by half a step from the reference's
+        heading (:func:`map_headings`).
 
     Returns
     -------
@@ -98,17 +164,19 @@ def map_cases(name: str, n: int = 50, headings: int = 4):
     """
     import pandas as pd
 
-    spec = MAPS[name]
+    spec = map_spec(name)
     xr, yr, _ = spec.reference.start.cartesian()
+    if spec.centre is not None:
+        xr, yr = spec.centre
     side = np.linspace(-spec.half_width, spec.half_width, n)
     rows, cases = [], []
-    for th in np.arange(headings) * (2 * np.pi / headings):
+    for th in map_headings(headings, spec.reference.start.theta):
         for dx in side:
             for dy in side:
                 x0, y0 = xr + dx, yr + dy
                 rho, phi, _ = cartesian_to_polar(x0, y0, th)
                 cases.append(Case(spec.reference, Posture(rho, phi, th),
-                                  duration=spec.duration, label=f"{name}-{len(cases)}"))
+                                  duration=spec.duration, label=f"{spec.name}-{len(cases)}"))
                 rows.append((x0, y0, th))
     return spec, cases, pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
 
@@ -128,7 +196,7 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
 
 
 @stored("region_map", ignore=("executor", "progress"))
-def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | None = None,
+def region_map(name, *, n: int = 50, headings: int = 4, options: Options | None = None,
                gains: Gains | None = None, tolerance: Tolerance = CONVERGED, seed=0,
                executor=None, chunk: int = 2000, cells=None, progress=None,
                actuators: Actuators | None = None):
@@ -137,12 +205,12 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
 
     Parameters
     ----------
-    name : str
-        A key of :data:`MAPS`.
+    name : str or MapSpec
+        A key of :data:`MAPS`, or a map's :class:`MapSpec`.
     n : int
         Grid points per side.
     headings : int
-        Initial headings.
+        Initial headings (:func:`map_headings`).
     options : Options, optional
         The system, step or tolerance, reading (default: the package's).
     gains : Gains, optional
@@ -199,7 +267,8 @@ def region_map(name: str, *, n: int = 50, headings: int = 4, options: Options | 
 HEADLINE = {"n": 50, "headings": 8}
 
 
-def headline_map(name: str, controller: str = "chwa", system: str = "continuous", **kwargs):
+def headline_map(name: str, controller: str = "chwa", system: str = "continuous", *,
+                 options: Options | None = None, **kwargs):
     """The headline map ``name`` of one controller, on the book's shared grid.
 
     Every chapter that shows a law's map asks this question with the same arguments, so
@@ -213,15 +282,20 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
         A controller of the registry (``Options.controller``).
     system : str
         ``"continuous"`` or ``"sampled"``.
+    options : Options, optional
+        The law's other options (e.g. ``derivative="exact"`` or a
+        :class:`~polarsmc.sim.params.Repaired` of an ablation); its ``system`` and
+        ``controller`` are replaced by the arguments above.
     **kwargs
-        Passed to :func:`region_map` (not ``n``, ``headings`` or ``options``).
+        Passed to :func:`region_map` (not ``n`` or ``headings``).
 
     Returns
     -------
     DataFrame
         :func:`region_map`'s table, on :data:`HEADLINE`'s grid.
     """
-    options = Options(system=system, controller=controller)
+    base = Options() if options is None else options
+    options = replace(base, system=system, controller=controller)
     return region_map(name, options=options, **HEADLINE, **kwargs)
 
 
@@ -238,18 +312,36 @@ def map_verdict(table, near: float = 5.0) -> dict:
     Returns
     -------
     dict
-        ``runs``, ``converged`` (share), the count of each failure kind, the failure
-        share among robots starting within ``near`` m of the origin and beyond, and the
-        share of runs with ``D0 < 0`` among failures and among converged runs.
+        ``runs``, ``converged`` (share), the count of each kind of run that did not
+        converge, ``undetermined`` (how many stalled: :data:`UNDETERMINED`), ``failed``
+        (the share shown not to converge: :data:`FAILURES`), ``converged at most`` (the
+        share that converged or is undetermined), the failure share among robots
+        starting within ``near`` m of the origin and beyond, and the share of runs with
+        ``D0 < 0`` among failures and among converged runs; "failures" there are the
+        runs shown not to converge, undetermined ones left out.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"kind": ["converged", "stalled", "diverged", "converged"],
+    ...                   "rho0": [1.0, 9.0, 9.0, 9.0], "D0": [1.0, 1.0, -1.0, 1.0]})
+    >>> v = map_verdict(t)
+    >>> v["converged"], v["undetermined"], v["failed"], v["converged at most"]
+    (0.5, 1, 0.25, 0.75)
     """
-    failed = table["kind"] != "converged"
+    converged = table["kind"] == "converged"
+    failed = table["kind"].isin(FAILURES)
     close = table["rho0"] < near
-    out = {"runs": int(len(table)), "converged": float((~failed).mean())}
+    out = {"runs": int(len(table)), "converged": float(converged.mean())}
     for kind in ("diverged", "singular", "stalled", "not settled"):
         out[kind] = int((table["kind"] == kind).sum())
+    out["undetermined"] = int(table["kind"].isin(UNDETERMINED).sum())
+    out["failed"] = float(failed.mean())
+    out["converged at most"] = float((~failed).mean())
     out["failed near the origin"] = float(failed[close].mean()) if close.any() else np.nan
     out["failed farther out"] = float(failed[~close].mean()) if (~close).any() else np.nan
     neg = table["D0"] < 0
     out["D0 < 0 among failures"] = float(neg[failed].mean()) if failed.any() else np.nan
-    out["D0 < 0 among converged"] = float(neg[~failed].mean()) if (~failed).any() else np.nan
+    out["D0 < 0 among converged"] = (float(neg[converged].mean()) if converged.any()
+                                     else np.nan)
     return out
