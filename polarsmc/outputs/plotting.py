@@ -567,3 +567,61 @@ def _outline(i, j):
     from matplotlib.patches import Rectangle
 
     return Rectangle((i - 0.5, j - 0.5), 1, 1, fill=False, edgecolor="r", linewidth=2.5)
+
+
+__all__ += ["map_share_plot"]
+
+
+def map_share_plot(table, ax=None, *, reference=None, title: str | None = None):
+    """A region map seen from above: at each initial position, the share of its
+    headings that converged.
+
+    Parameters
+    ----------
+    table : DataFrame
+        From :func:`polarsmc.studies.regions.region_map` (``x0, y0, kind``).
+    ax : matplotlib Axes, optional
+        Where to draw.
+    reference : tuple of float, optional
+        ``(x, y)`` of the reference's start, drawn as a star.
+    title : str, optional
+        The panel's title.
+
+    Returns
+    -------
+    matplotlib Axes
+        Each position a square coloured from 0 (no heading converged) to 1 (every
+        heading), a grey cross where some run's outcome is undetermined (stalled), the
+        origin a plus.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"x0": [0.0, 0.0, 1.0, 1.0], "y0": [0.0, 0.0, 0.0, 0.0],
+    ...                   "kind": ["converged", "diverged", "converged", "stalled"]})
+    >>> ax = map_share_plot(t)
+    >>> ax.collections[0].get_array().tolist()
+    [0.5, 0.5]
+    """
+    ax = _ax(ax)
+    by = table.assign(ok=table["kind"] == "converged",
+                      open_=table["kind"] == "stalled").groupby(["x0", "y0"], sort=True)
+    share, undetermined = by["ok"].mean(), by["open_"].any()
+    xy = share.index.to_frame(index=False)
+    sc = ax.scatter(xy["x0"], xy["y0"], c=share.to_numpy(dtype=float), cmap="viridis",
+                    vmin=0.0, vmax=1.0, s=16, marker="s", linewidths=0)
+    u = undetermined.to_numpy()
+    if u.any():
+        ax.scatter(xy["x0"][u], xy["y0"][u], marker="x", s=10, color="0.5", linewidths=0.6,
+                   label=f"undetermined ({int(u.sum())} positions)")
+        ax.legend(loc="upper left", fontsize="x-small", framealpha=0.8)
+    ax.plot(0.0, 0.0, "k+", ms=10)
+    if reference is not None:
+        ax.plot(*reference, marker="*", color="r", ms=11, linestyle="none")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    if title:
+        ax.set_title(title, fontsize="small")
+    ax.figure.colorbar(sc, ax=ax, label="share of headings converged", shrink=0.8)
+    return ax
