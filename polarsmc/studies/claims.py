@@ -7,6 +7,12 @@ evidence.  A rule reads its checks by name (:class:`Checks`), never by position,
 order in which a claim lists them is only the ledger's order; each threshold is one
 constant, which both the check's sentence and its comparison use.
 
+The rules.  A claim about every start ("from any initial posture") holds only if every
+start of its map converges (:data:`LINE_SHARE` is 1): a share short of all is reported
+as the share, never as "holds".  A start whose run stalled is *undetermined* and is
+counted apart, neither as converging nor as failing.  A verdict names the runs it rests
+on when they are few, and states no cause that none of its checks tested.
+
 "Check" here means a claim check, a statement and its outcome; not an argument check
 (:mod:`polarsmc.base.validation`), :meth:`polarsmc.sim.params.Repaired.check` or
 :func:`polarsmc.oracles.symbolic.check_position_law`.  :func:`ledger` runs them all; the
@@ -38,8 +44,9 @@ NO_DISTURBANCE = Disturbance(kind="none")
 CONT = Options(system="continuous")
 
 #: The thresholds of the checks, each written once (the sentences are formatted from them).
-LINE_SHARE = 0.95       #: share of the line map's starts that must converge
-FAR_SHARE = 0.99        #: the same for the line 50 m from the origin
+LINE_SHARE = 1.0        #: share of the line map's starts that must converge (all)
+FAR_SHARE = 1.0         #: the same for the line 50 m from the origin
+NEAR = 5.0              #: "near the origin" for a robot's start (m), as map_verdict's
 LARGE_SHARE = 0.8       #: share of the random postures, the weaker check
 N_POSTURES = 200        #: random postures of the large-errors claim
 N_SEEDS = 10            #: seeds of Scenario 2 in the heading-mode claim
@@ -60,6 +67,26 @@ def _pct(share: float) -> str:
 
 def _cm(metres: float) -> str:
     return f"{100 * metres:g} cm"
+
+
+def _starts(share: float) -> str:
+    """The sentence of a share threshold: "every start converges" at 1."""
+    return ("every start converges" if share >= 1.0 else
+            f"at least {_pct(share)} of starts converge")
+
+
+def _map_evidence(name: str, m: dict) -> dict:
+    """A map's numbers for a verdict (:func:`~polarsmc.studies.regions.map_verdict`'s;
+    a number missing from ``m`` is NaN)."""
+    return {f"{name} {k}": m.get(k, np.nan) for k in ("converged", "failed", "undetermined",
+                                                       "runs")}
+
+
+def _outcome(ev: dict, name: str) -> str:
+    """A map's outcome in words: how many starts converge, fail, are undetermined."""
+    return (f"{ev[name + ' converged']:.1%} of its {ev[name + ' runs']:.0f} starts "
+            f"converge, {ev[name + ' failed']:.1%} are shown not to and "
+            f"{ev[name + ' undetermined']:.0f} are undetermined (stalled)")
 
 
 class Checks(Mapping):
@@ -210,9 +237,8 @@ def _theorem1_verdict(c: Checks, ev: dict) -> str:
     if c.sampled and c.continuous and not c.exact:
         verdict = ("the scenarios converge only under the kinematic reading, which the "
                    "proof does not cover; ")
-        return verdict + ("and from most starts of the line map" if c.line_map else
-                          f"and from {ev['line map converged']:.0%} of the line map's "
-                          "starts")
+        return verdict + ("and from every start of the line map" if c.line_map else
+                          f"and on the line map {_outcome(ev, 'line map')}")
     return "fails"
 
 
@@ -225,37 +251,48 @@ def _theorem1(maps):
                     _converged(CONT)[1].all()),
         exact=("exact reading (20) as printed, continuous time: all six converge",
                _converged(replace(CONT, derivative="exact"))[1].all()),
-        line_map=("continuous time, line map: at least "
-                  f"{_pct(LINE_SHARE)} of starts converge", line >= LINE_SHARE))
+        line_map=(f"continuous time, line map: {_starts(LINE_SHARE)}", line >= LINE_SHARE))
     return _claim("theorem1", "Theorem 1: $\\rho_e, \\phi_e \\to 0$ and $\\theta_e$ bounded",
-                  "theorem1-lyapunov", checks, {"line map converged": line})
+                  "theorem1-lyapunov", checks,
+                  _map_evidence("line map", maps["line"]))
 
 
-def _on_reference(v_r, n_surface=True):
-    """A robot on a straight reference with theta_e(0) = pi - 0.01 (the saddle)."""
+#: The heading errors theta_e(0) of the saddle starts (rad): beside pi on either side.
+SADDLE_STARTS = (np.pi - 0.01, np.pi + 0.01)
+
+
+def _on_reference(v_r, n_surface=True, theta_e0=SADDLE_STARTS[0]):
+    """A robot on a straight reference with theta_e(0) = ``theta_e0`` (near the saddle)."""
     ref = Reference.constant(Posture(20.0, 0.0, 0.5 * np.pi), v_r, 0.0)
-    case = Case(ref, Posture(20.0, 0.0, 0.5 * np.pi + np.pi - 0.01), label="saddle")
+    case = Case(ref, Posture(20.0, 0.0, 0.5 * np.pi + theta_e0), label="saddle")
     r = simulate(case, switching=Switching(n_surface=n_surface), duration=30.0,
                  disturbance=NO_DISTURBANCE, record_interval=None)
     return float(r.summary()["heading_error"].iloc[0])
 
 
-_all_hold("heading", "forward", "saddle")
+@_rule("heading", "forward", "saddle")
+def _heading_verdict(c: Checks, ev: dict) -> str:
+    if c.forward and c.saddle:
+        return (f"holds in the {len(SADDLE_STARTS) + 4} runs checked (Scenarios 1, 3, 5, 6 "
+                "and starts beside the saddle $\\theta_e = \\pi$), not shown for every "
+                "start")
+    return "fails"
+
 
 
 def _heading(S):
     forward = ["Scenario 1", "Scenario 3", "Scenario 5", "Scenario 6"]
     h = S.loc[forward, "heading_error"].abs()
-    saddle = _on_reference(5.0)
+    saddle = max(abs(_on_reference(5.0, theta_e0=t)) for t in SADDLE_STARTS)
     checks = Checks(
         forward=(f"final $|\\theta_e| < {CONVERGED.heading:g}$ rad in Scenarios 1, 3, 5, 6",
                  (h < CONVERGED.heading).all()),
-        saddle=("from $\\theta_e(0) = \\pi - 0.01$ on a $v_r = 5$ line, $\\theta_e \\to 0$",
-                abs(saddle) < CONVERGED.heading))
+        saddle=("from $\\theta_e(0) = \\pi \\mp 0.01$ on a $v_r = 5$ line: final "
+                f"$|\\theta_e| < {CONVERGED.heading:g}$ rad", saddle < CONVERGED.heading))
     return _claim("heading", "$\\theta_e \\to 0$ for $v_r \\ge 0$ (analysis of (31))",
                   "heading-saddle", checks,
                   {"largest final |theta_e| (rad)": float(h.max()),
-                   "final theta_e from the saddle (rad)": saddle})
+                   "largest final |theta_e| from the saddle (rad)": saddle})
 
 
 _all_hold("nsurface", "without_n", "with_n")
@@ -360,11 +397,16 @@ def _vibration():
 def _remark1_verdict(c: Checks, ev: dict) -> str:
     if c.scenario6 and c.bounded and c.independent:
         return "holds"
-    if c.scenario6:
-        return ("$s$ is finite at the origin, but the law grows like $1/\\rho_c$; "
-                "Scenario 6 converges through the regularisation, its peak input "
-                f"varying {ev['peak u1 spread']:.0f}-fold with $\\phi_c(0)$")
-    return "fails"
+    if not c.scenario6:
+        return "fails: Scenario 6 does not converge"
+    parts = ["Scenario 6 converges with the regularised law"]
+    if not c.bounded:
+        parts.append("but the law's $|u|$ grows as $\\rho_c \\to 0$ (log-log slope "
+                     f"{ev['log-log slope of |u|']:.2f} without the regularisation)")
+    if not c.independent:
+        parts.append(f"its peak $|u_1|$ varies {ev['peak u1 spread']:.1f}-fold with the "
+                     "arbitrary $\\phi_c(0)$")
+    return "; ".join(parts)
 
 
 def _remark1(S):
@@ -418,7 +460,17 @@ def _remark2():
                   "theorem1-remark2", checks, {})
 
 
-_all_hold("remark3", "passes_near", "converge")
+@_rule("remark3", "passes_near", "converge")
+def _remark3_verdict(c: Checks, ev: dict) -> str:
+    if c.passes_near and c.converge:
+        return ("holds in the six scenarios: they pass within "
+                f"{ev['smallest | |phi_c - theta_c| - pi/2 | (rad)']:.1e} rad of "
+                "$|\\phi_c - \\theta_c| = \\pi/2$ and converge")
+    if c.passes_near:
+        return "fails: a scenario that passes near $\\pi/2$ does not converge"
+    return ("not tested: no scenario passes within "
+            f"{REMARK3_MARGIN:g} rad of $|\\phi_c - \\theta_c| = \\pi/2$")
+
 
 
 def _remark3(six, S):
@@ -426,7 +478,8 @@ def _remark3(six, S):
     checks = Checks(
         passes_near=(f"runs pass within {REMARK3_MARGIN:g} rad of "
                      "$|\\phi_c - \\theta_c| = \\pi/2$", margin < REMARK3_MARGIN),
-        converge=("all six converge", (S.status == "ok").all()))
+        converge=(f"all six end within {_cm(CONVERGED.distance)} and {CONVERGED.heading:g} "
+                  "rad", CONVERGED.met(S).all()))
     return _claim("remark3", "Remark 3: no constraint on $|\\phi_c - \\theta_c|$ as in "
                   "{cite:t}`yang1999`", "intro-remark3", checks,
                   {"smallest | |phi_c - theta_c| - pi/2 | (rad)": margin})
@@ -466,30 +519,31 @@ def _scenario5(six):
 
 @_rule("region", "line_map", "near_origin", "far_line")
 def _region_verdict(c: Checks, ev: dict) -> str:
-    if c.line_map and c.near_origin:
-        return "holds"
-    verdict = (f"fails in continuous time: {ev['line map converged']:.0%} of the line map "
-               "converges, and the failing starts are not closer to the origin")
+    if c.line_map:
+        return "holds: every start of the line map converges"
+    line = _outcome(ev, "line map")
+    if c.near_origin:
+        return (f"holds with the exception read as the robot's: on the line map {line}, "
+                f"and every start shown to fail begins within {NEAR:g} m of the origin")
+    verdict = (f"fails in continuous time: on the line map {line}, some of those shown to "
+               f"fail beginning farther than {NEAR:g} m from the origin")
     if c.far_line:
-        verdict += (f"; the same line 50 m away converges from "
-                    f"{ev['far-line map converged']:.0%}, "
-                    "so the failures come from the reference's passage near the origin")
-    return verdict
+        return verdict + "; on a line that stays 50 m from the origin every start converges"
+    return verdict + f"; on a line 50 m from the origin {_outcome(ev, 'far-line map')}"
 
 
 def _region(maps):
     line, far = maps["line"], maps["far-line"]
     checks = Checks(
-        line_map=(f"continuous time, line map: at least {_pct(LINE_SHARE)} of starts converge",
+        line_map=(f"continuous time, line map: {_starts(LINE_SHARE)}",
                   line["converged"] >= LINE_SHARE),
-        near_origin=("failures concentrated near the origin (a larger failing share "
-                     "within 5 m)", line["failed near the origin"] > line["failed farther out"]),
-        far_line=("the same line 50 m from the origin: at least "
-                  f"{_pct(FAR_SHARE)} converge", far["converged"] >= FAR_SHARE))
+        near_origin=(f"line map: every start shown to fail begins within {NEAR:g} m of the "
+                     "origin", line["failed farther out"] == 0),
+        far_line=(f"the same line 50 m from the origin: {_starts(FAR_SHARE)}",
+                  far["converged"] >= FAR_SHARE))
     return _claim("region", "convergence from any initial posture but a small region around "
                   "the origin", "region-verdict", checks,
-                  {"line map converged": line["converged"],
-                   "far-line map converged": far["converged"]})
+                  {**_map_evidence("line map", line), **_map_evidence("far-line map", far)})
 
 
 @_rule("large", "all_converge", "most_converge", "sampled", shown=("sampled",))
@@ -524,7 +578,8 @@ def _large_errors():
 def _disturbances_verdict(c: Checks, met: dict) -> str:
     if c.bounded and c.accurate:
         return "holds"
-    return ("bounded, but not to the paper's accuracy: "
+    return (f"bounded, but not all within the book's tolerance ({_cm(CONVERGED.distance)}, "
+            f"{CONVERGED.heading:g} rad): "
             + ", ".join(f"{k} {v} of 6" for k, v in met.items()) if c.bounded else "fails")
 
 
@@ -558,11 +613,12 @@ def ledger(seed: int = 0) -> list[Claim]:
     -------
     list of Claim
     """
-    from .regions import map_verdict, region_map
+    from .regions import headline_map, map_verdict
 
     six = simulate(scenarios(), seed=seed, record_interval=0.01)
     S = _summary(six)
-    maps = {name: map_verdict(region_map(name, n=16, options=CONT))
+    # the headline maps (continuous time), which the region chapter shares
+    maps = {name: map_verdict(headline_map(name, "chwa", "continuous"), near=NEAR)
             for name in ("line", "far-line")}
     return [_theorem1(maps), _heading(S), _n_surface(S), _heading_mode(), _chattering(),
             _remark1(S), _remark2(), _remark3(six, S), _scenario4(six), _scenario5(six),
