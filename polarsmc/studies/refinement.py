@@ -56,7 +56,8 @@ def passes(unchanged) -> bool:
     return bool(unchanged >= PASS_MARK)
 
 
-def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None = None):
+def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None = None,
+                headings: int = 4):
     """Every map of ``maps`` for every variant.
 
     Parameters
@@ -70,6 +71,8 @@ def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None 
         Keys of :data:`~polarsmc.studies.regions.MAPS`.
     known : dict, optional
         Tables already computed, keyed like the result; they are kept, not re-run.
+    headings : int
+        Initial headings of every map.
 
     Returns
     -------
@@ -80,7 +83,7 @@ def region_maps(variants: dict, *, n: int, maps=tuple(MAPS), known: dict | None 
     for m in maps:
         for key, options in variants.items():
             if (m, *key) not in tables:
-                tables[(m, *key)] = region_map(m, n=n, options=options)
+                tables[(m, *key)] = region_map(m, n=n, headings=headings, options=options)
     return tables
 
 
