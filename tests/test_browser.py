@@ -202,8 +202,6 @@ KNOWN: dict[tuple[str, str], str] = {
         "04's Lyapunov shares print 107 characters",
     ("book/08_beyond.html", "'the polar controller tolerates"):
         "08's model-error sweep prints 97 characters",
-    ("book/09_region.html", "'1000 runs: continuous"):
-        "09's timing of the two systems prints 109 characters",
     ("book/09_region.html", "converge with the bound at"):
         "09's divergence-bound check prints 91 characters",
     ("book/18_environment.html", "'built from commit"):
