@@ -104,3 +104,12 @@ def test_the_heading_verdict_counts_its_runs():
     assert v.startswith(f"holds in the {len(claims.SADDLE_STARTS) + 4} runs checked")
     assert "not shown for every start" in v
     assert decide("heading", {}, forward=True, saddle=False) == "fails"
+
+
+@pytest.mark.parametrize("key", ["nsurface", "chattering"])
+def test_a_verdict_on_one_scenario_names_it(key):
+    names = RULES[key].names
+    v = decide(key, {}, **{n: True for n in names})
+    assert "Scenario 4" in v
+    # the foil: a failing check gives no such sentence
+    assert decide(key, {}, **{n: n != names[0] for n in names}) == "fails"

@@ -279,7 +279,6 @@ def _heading_verdict(c: Checks, ev: dict) -> str:
     return "fails"
 
 
-
 def _heading(S):
     forward = ["Scenario 1", "Scenario 3", "Scenario 5", "Scenario 6"]
     h = S.loc[forward, "heading_error"].abs()
@@ -295,7 +294,11 @@ def _heading(S):
                    "largest final |theta_e| from the saddle (rad)": saddle})
 
 
-_all_hold("nsurface", "without_n", "with_n")
+@_rule("nsurface", "without_n", "with_n")
+def _n_surface_verdict(c: Checks, ev: dict) -> str:
+    return ("holds in Scenario 4, the one run of each surface checked"
+            if c.without_n and c.with_n else "fails")
+
 
 
 def _n_surface(S):
@@ -341,7 +344,7 @@ def _heading_mode():
 
 @_rule("chattering", "saturation", "signum")
 def _chattering_verdict(c: Checks, ev: dict) -> str:
-    return ("holds without disturbance; the signum version chatters"
+    return ("holds in Scenario 4 without disturbance; the signum version chatters"
             if c.saturation and c.signum else "fails")
 
 
