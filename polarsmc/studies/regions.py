@@ -7,9 +7,9 @@ positions (a square of half-width ``half_width`` m centred on the reference's st
 headings, and tabulates the outcome of every run: converged (within
 :data:`~polarsmc.studies.experiments.CONVERGED` at the end), or failed by kind: ``diverged``,
 ``singular``, ``stalled``, or ``not settled`` (finished, but not within tolerance).  A
-stalled run (the adaptive step fell below its floor) shows nothing about the law: its
-outcome is *undetermined*, and :func:`map_verdict` counts it apart from the failures.  It
-also records the sign of the determinant ``D`` at t = 0, the initial ``alpha = phi_c -
+stalled run (the adaptive step collapsed: see :mod:`polarsmc.sim.continuous`) shows
+nothing about the law: its outcome is *undetermined*, and :func:`map_verdict` counts it
+apart from the failures.  It also records the sign of the determinant ``D`` at t = 0, the initial ``alpha = phi_c -
 theta_c`` and ``theta_e``, and the distances of the robot and of the reference from the
 origin, so that the failures can be located.
 """
