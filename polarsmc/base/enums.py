@@ -120,6 +120,7 @@ class Controller(_Named):
     DIXON = 2       #: Dixon et al.'s unified tracking and regulation controller
     AICARDI = 3     #: Aicardi et al.'s polar posture stabiliser
     REPAIRED = 4    #: Table I with k0 < 1/sqrt(2) and the exact reading (a repair)
+    VELOCITY = 5    #: a sliding surface on the velocity error (:mod:`polarsmc.laws.velocity`)
 
 
 class System(_Named):

@@ -34,7 +34,7 @@ from ..base.enums import Provenance as _P
 from ..base.enums import about as _about
 
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
-           "Dixon", "Aicardi", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
+           "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
            "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS",
            "DISTURBANCE_KINDS", "parameter_table",
            "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool", "check_choice"]
@@ -363,6 +363,63 @@ class Aicardi:
         _coerce(self, {n: check_positive for n in ("gamma", "k", "h", "kv")})
 
 
+@dataclass(frozen=True)
+class Velocity:
+    """Gains of the kinematic laws under the velocity-error sliding surface
+    (``Options(controller="velocity")``, :mod:`polarsmc.laws.velocity`).
+
+    The sliding loop ``u = z_d_dot - Q s - P sat(s)`` on ``s = z - z_d`` takes ``Q`` and
+    ``P`` from :class:`Gains` (``q1, q2, p1, p2``; ``p_i > fm_i`` there is its reaching
+    condition, the velocity surface's ``A`` being ``I``); this record holds the gains of
+    the two kinematic laws that give ``z_d``: Kanayama et al.'s tracking law with
+    ``|v_r|`` on the heading term (a moving reference) and Aicardi et al.'s posture law
+    (a still one).  The defaults are those of :class:`Kanayama` and :class:`Aicardi`, so
+    that the velocity loop is the only difference from those comparison controllers.
+
+    Parameters
+    ----------
+    kx : float
+        Gain of the along-track error ``e_x`` (1/s, > 0).
+    ky : float
+        Gain of the cross-track error ``e_y`` (1/m², > 0).
+    kth : float
+        Gain of ``|v_r| sin e_theta`` (1/m, > 0).
+    gamma : float
+        Aicardi et al.'s gain of the distance ``e`` (1/s, > 0).
+    k : float
+        Aicardi et al.'s gain of the angle ``alpha`` (1/s, > 0).
+    h : float
+        Aicardi et al.'s weight of the goal angle ``theta`` (> 0).
+
+    Examples
+    --------
+    >>> Velocity().kth
+    2.0
+    >>> Velocity(ky=0.0)
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: ky must be > 0, got 0.0
+    """
+
+    kx: float = field(default=1.0, metadata=_about(
+        'k_x of the velocity law', '1/s', _P.OURS_ONLY, 'velocity chapter (14)'))
+    ky: float = field(default=1.0, metadata=_about(
+        'k_y of the velocity law', '1/m²', _P.OURS_ONLY, 'velocity chapter (14)'))
+    kth: float = field(default=2.0, metadata=_about(
+        'k_θ of the velocity law', '1/m', _P.OURS_ONLY, 'velocity chapter (14)'))
+    gamma: float = field(default=2.16, metadata=_about(
+        'γ of the velocity law', '1/s', _P.OURS_ONLY, 'velocity chapter (14)'))
+    k: float = field(default=4.32, metadata=_about(
+        'k (gain of α) of the velocity law', '1/s', _P.OURS_ONLY,
+        'velocity chapter (14)'))
+    h: float = field(default=1.0, metadata=_about(
+        'h (weight of θ) of the velocity law', '—', _P.OURS_ONLY,
+        'velocity chapter (14)'))
+
+    def __post_init__(self):
+        _coerce(self, {n: check_positive for n in ("kx", "ky", "kth", "gamma", "k", "h")})
+
+
 def amplified_bounds(k0: float, fm1: float, fm2: float) -> tuple[float, float]:
     """Bounds of ``|(A f)_i|``, ``A = I + k0 sgn(s_theta) g e_2^T``, for ``|f_i| <= fm_i``:
     ``(fm1 + sqrt(2) k0 fm2, (1 + sqrt(2) k0) fm2)``, since ``(A f)_1 = f1 + k0
@@ -645,7 +702,7 @@ class Options:
         status ``"diverged"``.
     settle_distance, settle_heading : float
         Tolerances for the settling times of the summary (m, rad).
-    controller : {"chwa", "kanayama", "dixon", "aicardi", "repaired"}
+    controller : {"chwa", "kanayama", "dixon", "aicardi", "repaired", "velocity"}
         ``"chwa"``: Table I's three controllers.  ``"repaired"``: the same with ``k0``
         from ``repaired`` (``k0 < 1/sqrt(2)``, so that ``D`` stays away from zero) and
         the position laws read exactly, whatever ``derivative`` says (:class:`Repaired`);
@@ -660,6 +717,10 @@ class Options:
         (:class:`Aicardi`), which applies only to a reference that never moves
         (:func:`polarsmc.sim.registry.applies`; :func:`~polarsmc.sim.simulate.simulate` refuses
         other cases).
+        ``"velocity"``: a sliding surface on the velocity error, ``s = z - z_d``, over
+        Kanayama et al.'s law with ``|v_r|`` (a moving reference) or Aicardi et al.'s
+        (a still one), under Table I's supervisor, with ``Q``, ``P`` of :class:`Gains`
+        and the kinematic gains of :class:`Velocity` (:mod:`polarsmc.laws.velocity`).
     kanayama : Kanayama
         Gains of Kanayama et al.'s law.
     dixon : Dixon
@@ -668,6 +729,8 @@ class Options:
         Gains of Aicardi et al.'s stabiliser.
     repaired : Repaired
         ``k0`` of the repaired controller.
+    velocity : Velocity
+        Gains of the kinematic laws of the velocity-surface controller.
     input_gain : tuple of float
         Multiplies ``u`` in the plant, ``z_dot = z_r_dot + diag(input_gain) u - f``: what a
         computed torque (19) built on a wrong ``H`` does (e.g. a mass error scales ``u1``).
@@ -735,6 +798,8 @@ class Options:
         'posture stabiliser gains', '—', _P.OURS_ONLY, 'the Aicardi rows'))
     repaired: Repaired = field(default=Repaired(), metadata=_about(
         "repaired law's k0", '—', _P.OURS_ONLY, 'the Repaired row'))
+    velocity: Velocity = field(default=Velocity(), metadata=_about(
+        "velocity-surface law's gains", '—', _P.OURS_ONLY, 'the Velocity rows'))
     input_gain: tuple = field(default=(1.0, 1.0), metadata=_about(
         'gain error of (19)', '—', _P.STATED, 'H, F known (Assumption 1)', (1.0, 1.0)))
     system: str = field(default=System.SAMPLED.label, metadata=_about(
@@ -772,7 +837,7 @@ class Options:
             raise ParameterError(f"input_gain must be a pair of numbers > 0, got {show(raw)}")
         object.__setattr__(self, "input_gain", tuple(check_positive("input_gain", g) for g in raw))
         for name, cls in (("kanayama", Kanayama), ("dixon", Dixon), ("aicardi", Aicardi),
-                          ("repaired", Repaired)):
+                          ("repaired", Repaired), ("velocity", Velocity)):
             if not isinstance(getattr(self, name), cls):
                 raise ParameterError(f"{name} must be a {cls.__name__}, "
                                      f"got {show(getattr(self, name))}")

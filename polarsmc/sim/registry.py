@@ -7,7 +7,9 @@ floats of ``KernelOptions.law``, how many controller states it integrates and wh
 start, to which cases it applies, and whether Table I's supervisor drives it.  The
 compiled loops reach a controller only through the four switches at the end of this
 module (:func:`comparison_control`, :func:`state_rate`, :func:`state_step`,
-:func:`state_project`), so adding a controller is its law module under
+:func:`state_project`; a supervised controller with laws of its own, the velocity
+surface, also :func:`own_laws`, :func:`supervised_control` and
+:func:`supervised_worst`), so adding a controller is its law module under
 :mod:`polarsmc.laws`, its gains record, its code in :class:`~polarsmc.base.enums.Controller`,
 and here its entry and its branch of each switch.
 
@@ -27,11 +29,12 @@ from numba import njit
 
 from ..base.enums import Controller
 from ..base.validation import ParameterError
-from ..laws import aicardi, dixon, kanayama
+from ..laws import aicardi, dixon, kanayama, velocity
 from .layout import N_STATES
 
 __all__ = ["ControllerSpec", "REGISTRY", "spec", "applies", "comparison_control",
-           "state_rate", "state_step", "state_project"]
+           "own_laws", "supervised_control", "supervised_worst", "state_rate",
+           "state_step", "state_project"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +117,9 @@ REGISTRY: dict[str, ControllerSpec] = {s.name: s for s in (
                    "dixon", False, n_states=2, pack=dixon.pack, start=dixon.dixon_start),
     ControllerSpec("aicardi", Controller.AICARDI, "Aicardi et al. (1995)", "aicardi", False,
                    pack=aicardi.pack, applies_to=aicardi.applies),
+    ControllerSpec("velocity", Controller.VELOCITY,
+                   "a sliding surface on the velocity error (Kanayama, Aicardi)",
+                   "velocity", True, pack=velocity.pack),
 )}
 
 
@@ -212,3 +218,26 @@ def state_project(controller, xc1, xc2, pc1, t, law):
     if controller == Controller.DIXON:
         return dixon.state_project(xc1, xc2, pc1, t, law)
     return xc1, xc2
+
+
+@njit(cache=True, inline="always")
+def own_laws(controller):
+    """Whether the supervised controller ``controller`` runs laws of its own in Table I's
+    modes (the velocity surface) instead of the paper's (17)-(35)."""
+    return controller == Controller.VELOCITY
+
+
+@njit(cache=True, inline="always")
+def supervised_control(controller, mode, x, y, theta, v, omega, x_r, y_r, theta_r, v_r,
+                       omega_r, gains, opt):
+    """The input ``(u1, u2, s1, s2)`` of a supervised controller with its own laws
+    (:func:`own_laws`) in ``mode``."""
+    return velocity.control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, gains,
+                            opt)
+
+
+@njit(cache=True, inline="always")
+def supervised_worst(controller, mode, s1, s2, bound):
+    """``Disturbance(kind="worst")`` for a supervised controller with its own laws: the
+    ``f`` of the box that makes ``d/dt |s|^2 / 2`` largest."""
+    return velocity.worst_disturbance(s1, s2, bound)

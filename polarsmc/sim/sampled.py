@@ -22,7 +22,8 @@ from ..base.enums import Derivative, Mode, Origin, Status
 from ..model.kinematics import wrap_angle
 from .layout import LawGains
 from .plant import rk4_cartesian, rk4_cartesian_bounded, rk4_polar, rk4_polar_bounded
-from .registry import comparison_control, state_step
+from .registry import comparison_control, own_laws, state_step, supervised_control, \
+    supervised_worst
 from ..model.reference import reference_step, segment_velocity
 from ..laws.surfaces import abs_smooth, tracking_errors
 
@@ -46,6 +47,10 @@ def _control(mode, x, y, theta, v, omega, rho, phi, x_r, y_r, theta_r, phi_r, rh
         u1, u2, aux = comparison_control(opt.controller, x, y, theta, v, omega, x_r, y_r,
                                          theta_r, v_r, omega_r, xc1, xc2, pc1, t, opt.law)
         return u1, u2, 0.0, 0.0, 0.0, 1.0, aux
+    if own_laws(opt.controller):                # a supervised controller's own laws
+        u1, u2, s1, s2 = supervised_control(opt.controller, mode, x, y, theta, v, omega,
+                                            x_r, y_r, theta_r, v_r, omega_r, gains, opt)
+        return u1, u2, s1, s2, 0.0, 1.0, 0.0
     if mode == Mode.HEADING:
         u1, u2, s_theta = heading_control(theta, v, omega, theta_r, v_r, omega_r, gains, opt)
         return u1, u2, 0.0, s_theta, s_theta, 1.0, 0.0
@@ -231,7 +236,10 @@ def _worst(t, st, mode, s1, s2, s_theta, rho_r, v_r, gains, opt):
     """``Disturbance(kind="worst")``: set at the first instant of each sample period from
     the state there, then held."""
     j = math.floor(t / opt.f_period + 1e-9)
-    if j != st.f_index:
+    if j != st.f_index and own_laws(opt.controller):
+        st.f1, st.f2 = supervised_worst(opt.controller, mode, s1, s2, opt.f_bound)
+        st.f_index = j
+    elif j != st.f_index:
         rho_e, phi_e, _ = tracking_errors(st.rho, st.phi, st.theta, rho_r, st.phi_r,
                                           st.theta_r)
         st.f1, st.f2 = worst_disturbance(mode, s1, s2, s_theta, st.phi - st.theta, rho_e,
