@@ -205,8 +205,8 @@ def sinc_rate(a):
 
     Examples
     --------
-    >>> sinc_rate(0.0), round(sinc_rate(math.pi), 12)
-    (0.0, -0.318309886184)
+    >>> sinc_rate(0.0) == 0.0, round(sinc_rate(math.pi), 12)
+    (True, -0.318309886184)
     """
     if abs(a) < 1e-2:
         a2 = a * a
