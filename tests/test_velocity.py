@@ -35,14 +35,15 @@ def _states(n, seed, moving):
     return out
 
 
-def _rate_error(rates, moving, seed=3):
+def _rate_error(rates, moving, seed=3, turning=0.0):
     """Largest relative gap between ``rates(state)`` and sympy's z_d_dot."""
     kan, aic = symbolic_rates()
     worst = 0.0
     for st in _states(40, seed, moving):
         x, y, th, v, w, x_r, y_r, th_r, v_r, w_r = st
-        ref = (kan(*st, *LAW[:3]) if moving else aic(x, y, th, v, w, x_r, y_r, th_r,
-                                                       *LAW[3:]))
+        k_turn = turning if turning > 0 else LAW[2] * abs(v_r)
+        ref = (kan(*st, LAW[0], LAW[1], k_turn) if moving or turning
+               else aic(x, y, th, v, w, x_r, y_r, th_r, *LAW[3:]))
         got = rates(st)
         worst = max(worst, float(np.max(np.abs(np.subtract(got, ref))
                                         / (1.0 + np.abs(ref)))))
@@ -57,6 +58,17 @@ def test_the_laws_z_d_dot_is_sympys_derivative_and_a_wrong_one_is_not(moving):
     assert _rate_error(lambda st: (0.0, 0.0), moving) > 1e-2
     standing = lambda st: desired_rates(*st[:3], 0.0, 0.0, *st[5:], LAW, 1e-9, 1e-6)  # noqa: E731
     assert _rate_error(standing, moving) > 1e-2
+
+
+def test_the_heading_rows_z_d_dot_is_sympys_derivative():
+    turn = lambda st: desired_rates(*st, LAW, 1e-9, 1e-6, 2.0)  # noqa: E731
+    assert _rate_error(turn, False, turning=2.0) < 1e-10
+    # foil: the posture law's rates are not the heading row's
+    posture = lambda st: desired_rates(*st, LAW, 1e-9, 1e-6)  # noqa: E731
+    assert _rate_error(posture, False, turning=2.0) > 1e-2
+    for st in _states(10, 5, False):
+        assert np.allclose(desired_rates(*st, LAW, 1e-9, 1e-6, 2.0),
+                           difference_rates(*st, LAW, turning=2.0), rtol=1e-6, atol=1e-6)
 
 
 @pytest.mark.parametrize("moving", [True, False])
@@ -82,14 +94,16 @@ def test_the_kinematic_law_follows_table_ones_column():
     assert still(0.0, 1e-9) and not still(1e-3, 1e-9)
     moving = desired_velocities(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 5.0, 0.0, LAW, 1e-9)
     stopped = desired_velocities(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, LAW, 1e-9)
+    turning = desired_velocities(0.0, 0.0, 0.0, 1.0, 0.0, 0.5, 0.0, 0.0, LAW, 1e-9, 3.0)
     assert moving == (5.0 + LAW[0], 0.0)                   # Kanayama: v_r + kx e_x
     assert stopped == pytest.approx((LAW[3], 0.0))         # Aicardi: gamma e
+    assert turning == pytest.approx((LAW[0], 3.0 * np.sin(0.5)))   # the heading row
 
 
 def test_the_lyapunov_identities_hold_in_sympy_and_the_signed_form_loses_the_sign():
     import sympy as sp
 
-    assert kanayama_decrease("abs")[1] == 0
+    assert kanayama_decrease("abs")[1] == 0 and kanayama_decrease("turn")[1] == 0
     assert aicardi_decrease()[1] == 0
     # Kanayama's own form: at s = 0, e_x = 0 its V_dot is -(kth/ky) v_r sin^2 > 0 for v_r < 0
     n, _, v_dot = kanayama_lyapunov("signed")

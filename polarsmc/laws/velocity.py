@@ -34,9 +34,17 @@ the reference is still (``|v_r| <= Switching.still_speed``; the supervisor's own
   (:func:`polarsmc.laws.aicardi.aicardi_law`), with
   ``V = (e^2 + alpha^2 + h theta^2) / 2``, ``V_dot = -gamma cos^2(alpha) e^2 - k alpha^2``.
 
-Table I's supervisor (:func:`polarsmc.laws.sliding.next_mode`) runs and its mode is
-recorded as for the paper's law; in its heading row the reference is still, so the law
-is Aicardi's there too.  Aicardi et al.'s rates divide by the distance ``e``; as the
+Table I's supervisor (:func:`polarsmc.laws.sliding.next_mode`) switches where it
+switches the paper's law: in its heading row (the reference still, the robot within
+``enter_distance`` of it and slow) the paper turns the robot to the reference's heading,
+and so does this law, with Kanayama et al.'s law at ``v_r = omega_r = 0`` and the
+heading gain ``k3_heading`` of :class:`~polarsmc.sim.params.Gains`:
+``v_d = kx e_x``, ``omega_d = k3_heading sin e_theta``, for which the same ``V`` (any
+``ky > 0``) has ``V_dot = -kx e_x^2 - (k3_heading / ky) sin^2 e_theta`` (the lateral
+error is held, not corrected, as in the paper's heading mode).  Aicardi et al.'s law
+alone, near the goal, turns the robot about under a disturbance: its rates divide by
+the distance, and the direction of a goal a fraction of a millimetre away is what the
+disturbance sets.  Aicardi et al.'s rates divide by the distance ``e``; as the
 paper's law divides by ``max(rho, rho_eps)``, they divide by ``max(e, rho_eps)``, so that
 ``z_d_dot`` is exact for ``e >= rho_eps`` (1 cm by default).
 """
@@ -48,13 +56,14 @@ from typing import NamedTuple
 
 from numba import njit
 
+from ..base.enums import Mode
 from .aicardi import aicardi_errors, aicardi_law, sinc
 from .kanayama import robot_frame_errors
 from .surfaces import sgn, switch
 
 __all__ = ["VelocityLaw", "pack", "unpack", "kanayama_velocities", "kanayama_error_rates",
            "kanayama_rates", "sinc_rate", "aicardi_rates", "aicardi_velocity_rates",
-           "desired_velocities", "desired_rates", "still", "control",
+           "heading_gain", "desired_velocities", "desired_rates", "still", "control",
            "worst_disturbance"]
 
 
@@ -92,11 +101,13 @@ def unpack(law):
 
 
 @njit(cache=True)
-def kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, kx, ky, kth):
-    """Kanayama et al.'s tracking law with ``|v_r|`` on the heading term.
+def kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, kx, ky, k_turn):
+    """Kanayama et al.'s tracking law with a heading gain ``k_turn >= 0`` of its own.
 
     ``v_d = v_r cos e_theta + kx e_x``,
-    ``omega_d = omega_r + ky v_r e_y + kth |v_r| sin e_theta``.
+    ``omega_d = omega_r + ky v_r e_y + k_turn sin e_theta``; the tracking law has
+    ``k_turn = kth |v_r|`` (Kanayama's own has ``kth v_r``), Table I's heading row
+    ``k_turn = k3_heading`` with ``v_r = omega_r = 0`` (:func:`heading_gain`).
 
     Parameters
     ----------
@@ -105,7 +116,7 @@ def kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, kx, ky, kth):
         (:func:`~polarsmc.laws.kanayama.robot_frame_errors`).
     v_r, omega_r : float
         Reference velocities.
-    kx, ky, kth : float
+    kx, ky, k_turn : float
         Gains.
 
     Returns
@@ -115,11 +126,11 @@ def kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, kx, ky, kth):
 
     Examples
     --------
-    >>> kanayama_velocities(1.0, 0.0, 0.0, -2.0, 0.5, 1.0, 1.0, 2.0)
+    >>> kanayama_velocities(1.0, 0.0, 0.0, -2.0, 0.5, 1.0, 1.0, 4.0)
     (-1.0, 0.5)
     """
     v_d = v_r * math.cos(e_theta) + kx * e_x
-    omega_d = omega_r + ky * v_r * e_y + kth * abs(v_r) * math.sin(e_theta)
+    omega_d = omega_r + ky * v_r * e_y + k_turn * math.sin(e_theta)
     return v_d, omega_d
 
 
@@ -156,7 +167,7 @@ def kanayama_error_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r):
 
 
 @njit(cache=True)
-def kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, kx, ky, kth):
+def kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, kx, ky, k_turn):
     """``z_d_dot`` of :func:`kanayama_velocities` along the kinematics, the reference's
     velocities constant (within a segment).
 
@@ -168,8 +179,8 @@ def kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, kx, ky, kth):
         Robot velocities.
     v_r, omega_r : float
         Reference velocities.
-    kx, ky, kth : float
-        Gains.
+    kx, ky, k_turn : float
+        Gains (``k_turn`` constant: ``v_r`` is, within a segment).
 
     Returns
     -------
@@ -186,7 +197,7 @@ def kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, kx, ky, kth):
     e_x_dot, e_y_dot, e_theta_dot = kanayama_error_rates(e_x, e_y, e_theta, v, omega,
                                                          v_r, omega_r)
     v_d_dot = -v_r * math.sin(e_theta) * e_theta_dot + kx * e_x_dot
-    omega_d_dot = ky * v_r * e_y_dot + kth * abs(v_r) * math.cos(e_theta) * e_theta_dot
+    omega_d_dot = ky * v_r * e_y_dot + k_turn * math.cos(e_theta) * e_theta_dot
     return v_d_dot, omega_d_dot
 
 
@@ -311,11 +322,40 @@ def still(v_r, still_speed):
 
 
 @njit(cache=True)
-def desired_velocities(x, y, theta, x_r, y_r, theta_r, v_r, omega_r, law, still_speed):
+def heading_gain(v_r, kth, turning):
+    """The heading gain ``k_turn`` of :func:`kanayama_velocities`: ``turning`` in Table
+    I's heading row (``turning > 0``), ``kth |v_r|`` elsewhere.
+
+    Parameters
+    ----------
+    v_r : float
+        Reference speed.
+    kth : float
+        Gain of ``|v_r| sin e_theta``.
+    turning : float
+        ``k3_heading`` in the heading mode, 0 elsewhere.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> heading_gain(-5.0, 2.0, 0.0), heading_gain(0.0, 2.0, 3.0)
+    (10.0, 3.0)
+    """
+    return turning if turning > 0.0 else kth * abs(v_r)
+
+
+@njit(cache=True)
+def desired_velocities(x, y, theta, x_r, y_r, theta_r, v_r, omega_r, law, still_speed,
+                       turning=0.0):
     """``z_d``: the velocities the kinematic law asks for.
 
-    Aicardi et al.'s posture law where the reference is still (:func:`still`), Kanayama
-    et al.'s law with ``|v_r|`` (:func:`kanayama_velocities`) elsewhere.
+    In Table I's heading row (``turning > 0``), Kanayama et al.'s law at the still
+    reference with the heading gain ``turning``: ``v_d = kx e_x``, ``omega_d = turning
+    sin e_theta``; elsewhere Aicardi et al.'s posture law where the reference is still
+    (:func:`still`), Kanayama et al.'s law with ``|v_r|`` where it moves.
 
     Parameters
     ----------
@@ -329,6 +369,8 @@ def desired_velocities(x, y, theta, x_r, y_r, theta_r, v_r, omega_r, law, still_
         ``KernelOptions.law`` (:func:`pack`).
     still_speed : float
         :attr:`~polarsmc.sim.params.Switching.still_speed`.
+    turning : float
+        ``k3_heading`` in Table I's heading mode, 0 elsewhere.
 
     Returns
     -------
@@ -336,16 +378,17 @@ def desired_velocities(x, y, theta, x_r, y_r, theta_r, v_r, omega_r, law, still_
         ``(v_d, omega_d)``.
     """
     g = unpack(law)
-    if still(v_r, still_speed):
+    if turning <= 0.0 and still(v_r, still_speed):
         e, alpha, theta_a = aicardi_errors(x, y, theta, x_r, y_r, theta_r)
         return aicardi_law(e, alpha, theta_a, g.gamma, g.k, g.h)
     e_x, e_y, e_theta = robot_frame_errors(x, y, theta, x_r, y_r, theta_r)
-    return kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, g.kx, g.ky, g.kth)
+    return kanayama_velocities(e_x, e_y, e_theta, v_r, omega_r, g.kx, g.ky,
+                               heading_gain(v_r, g.kth, turning))
 
 
 @njit(cache=True)
 def desired_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law,
-                  still_speed, e_min):
+                  still_speed, e_min, turning=0.0):
     """``z_d_dot`` along the kinematics (10), (12) at the robot's velocities ``z``.
 
     Parameters
@@ -360,6 +403,8 @@ def desired_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law,
         :attr:`~polarsmc.sim.params.Switching.still_speed`.
     e_min : float
         Least divisor of Aicardi et al.'s rates (:func:`aicardi_rates`).
+    turning : float
+        As in :func:`desired_velocities`.
 
     Returns
     -------
@@ -367,33 +412,37 @@ def desired_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law,
         ``(v_d_dot, omega_d_dot)``.
     """
     g = unpack(law)
-    if still(v_r, still_speed):
+    if turning <= 0.0 and still(v_r, still_speed):
         e, alpha, theta_a = aicardi_errors(x, y, theta, x_r, y_r, theta_r)
         e_dot, alpha_dot, theta_dot = aicardi_rates(e, alpha, v, omega, e_min)
         return aicardi_velocity_rates(e, alpha, theta_a, e_dot, alpha_dot, theta_dot,
                                       g.gamma, g.k, g.h)
     e_x, e_y, e_theta = robot_frame_errors(x, y, theta, x_r, y_r, theta_r)
-    return kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, g.kx, g.ky, g.kth)
+    return kanayama_rates(e_x, e_y, e_theta, v, omega, v_r, omega_r, g.kx, g.ky,
+                          heading_gain(v_r, g.kth, turning))
 
 
 @njit(cache=True)
-def control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, gains, opt):
+def control(mode, x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, gains, opt):
     """The velocity-surface law: ``s = z - z_d``, ``u = z_d_dot - Q s - P sat(s / w)``.
 
-    Whatever Table I's mode, the kinematic law is that of the reference's column of
-    Table I (:func:`still`); in the heading mode the reference is still.
+    ``z_d`` is :func:`desired_velocities`' for Table I's ``mode``: in the heading mode
+    the turn to the reference's heading with ``k3_heading``; in the position modes the
+    posture law or the tracking law, as the reference is still or moves.
 
     ``Q = diag(q1, q2)``, ``P = diag(p1, p2)`` from the run's gains; ``sat(s / w)`` is
     :func:`~polarsmc.laws.surfaces.switch` (the signum with ``Options(signum="sign")``).
 
     Parameters
     ----------
+    mode : int
+        Table I's mode (:class:`~polarsmc.base.enums.Mode`).
     x, y, theta, v, omega : float
         Robot posture and velocities.
     x_r, y_r, theta_r, v_r, omega_r : float
         Reference posture and velocities.
     gains : LawGains
-        Uses ``q1, q2, p1, p2``.
+        Uses ``q1, q2, p1, p2`` and ``k3_heading``.
     opt : KernelOptions
         Uses ``signum``, ``width``, ``still_speed``, ``rho_eps`` and ``law``.
 
@@ -402,10 +451,12 @@ def control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, gains, opt):
     tuple of float
         ``(u1, u2, s1, s2)``.
     """
+    turning = gains.k3_heading if mode == Mode.HEADING else 0.0
     v_d, omega_d = desired_velocities(x, y, theta, x_r, y_r, theta_r, v_r, omega_r,
-                                      opt.law, opt.still_speed)
+                                      opt.law, opt.still_speed, turning)
     v_d_dot, omega_d_dot = desired_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r,
-                                         omega_r, opt.law, opt.still_speed, opt.rho_eps)
+                                         omega_r, opt.law, opt.still_speed, opt.rho_eps,
+                                         turning)
     s1 = v - v_d
     s2 = omega - omega_d
     u1 = v_d_dot - gains.q1 * s1 - gains.p1 * switch(s1, opt.signum, opt.width)

@@ -35,26 +35,29 @@ def kanayama_lyapunov(heading: str = "abs"):
 
     Parameters
     ----------
-    heading : {"abs", "signed"}
-        ``"abs"``: the heading term ``kth |v_r| sin e_theta`` (the controller's law);
-        ``"signed"``: Kanayama's own ``kth v_r sin e_theta``.
+    heading : {"abs", "signed", "turn"}
+        ``"abs"``: the heading term ``kth |v_r| sin e_theta`` (the controller's tracking
+        law); ``"signed"``: Kanayama's own ``kth v_r sin e_theta``; ``"turn"``: a gain
+        ``k_turn > 0`` of its own, ``k_turn sin e_theta`` (Table I's heading row, where
+        ``v_r = omega_r = 0`` and ``k_turn = k3_heading``; the identity holds for any
+        ``v_r``, ``omega_r``).
 
     Returns
     -------
     tuple
         ``(symbols, V, V_dot)``; ``symbols`` is a dict of the sympy symbols by name
-        (``e_x, e_y, e_theta, v_r, omega_r, kx, ky, kth, s1, s2``).
+        (``e_x, e_y, e_theta, v_r, omega_r, kx, ky, kth, k_turn, s1, s2``).
     """
     import sympy as sp
 
     e_x, e_y, e_th, v_r, w_r, s1, s2 = sp.symbols("e_x e_y e_theta v_r omega_r s1 s2",
                                                   real=True)
-    kx, ky, kth = sp.symbols("kx ky kth", positive=True)
-    gain = sp.Abs(v_r) if heading == "abs" else v_r
-    if heading not in ("abs", "signed"):
-        raise ValueError(f"heading must be 'abs' or 'signed', got {heading!r}")
+    kx, ky, kth, k_turn = sp.symbols("kx ky kth k_turn", positive=True)
+    gains = {"abs": kth * sp.Abs(v_r), "signed": kth * v_r, "turn": k_turn}
+    if heading not in gains:
+        raise ValueError(f"heading must be 'abs', 'signed' or 'turn', got {heading!r}")
     v_d = v_r * sp.cos(e_th) + kx * e_x
-    w_d = w_r + ky * v_r * e_y + kth * gain * sp.sin(e_th)
+    w_d = w_r + ky * v_r * e_y + gains[heading] * sp.sin(e_th)
     v, w = v_d + s1, w_d + s2
     e_x_dot = w * e_y - v + v_r * sp.cos(e_th)
     e_y_dot = -w * e_x + v_r * sp.sin(e_th)
@@ -63,18 +66,18 @@ def kanayama_lyapunov(heading: str = "abs"):
     V_dot = (sp.diff(V, e_x) * e_x_dot + sp.diff(V, e_y) * e_y_dot
              + sp.diff(V, e_th) * e_th_dot)
     names = dict(e_x=e_x, e_y=e_y, e_theta=e_th, v_r=v_r, omega_r=w_r, kx=kx, ky=ky,
-                 kth=kth, s1=s1, s2=s2)
+                 kth=kth, k_turn=k_turn, s1=s1, s2=s2)
     return names, V, V_dot
 
 
 def kanayama_decrease(heading: str = "abs"):
-    """The residual of ``V_dot = -kx e_x^2 - (kth / ky) c sin^2 e_theta - e_x s1 -
-    sin(e_theta) s2 / ky`` with ``c = |v_r|`` (``heading="abs"``) or ``c = v_r``
-    (``"signed"``).
+    """The residual of ``V_dot = -kx e_x^2 - (K / ky) sin^2 e_theta - e_x s1 -
+    sin(e_theta) s2 / ky`` with ``K = kth |v_r|`` (``heading="abs"``), ``kth v_r``
+    (``"signed"``) or ``k_turn`` (``"turn"``).
 
     Parameters
     ----------
-    heading : {"abs", "signed"}
+    heading : {"abs", "signed", "turn"}
         As in :func:`kanayama_lyapunov`.
 
     Returns
@@ -91,9 +94,10 @@ def kanayama_decrease(heading: str = "abs"):
     import sympy as sp
 
     n, _, V_dot = kanayama_lyapunov(heading)
-    c = sp.Abs(n["v_r"]) if heading == "abs" else n["v_r"]
+    K = {"abs": n["kth"] * sp.Abs(n["v_r"]), "signed": n["kth"] * n["v_r"],
+         "turn": n["k_turn"]}[heading]
     claimed = (-n["kx"] * n["e_x"] ** 2
-               - n["kth"] / n["ky"] * c * sp.sin(n["e_theta"]) ** 2
+               - K / n["ky"] * sp.sin(n["e_theta"]) ** 2
                - n["e_x"] * n["s1"] - sp.sin(n["e_theta"]) * n["s2"] / n["ky"])
     return claimed, sp.simplify(sp.expand(V_dot - claimed))
 
@@ -184,7 +188,8 @@ def symbolic_rates():
     -------
     tuple of callable
         ``(kanayama, aicardi)``: ``kanayama(x, y, theta, v, omega, x_r, y_r, theta_r,
-        v_r, omega_r, kx, ky, kth)`` and ``aicardi(x, y, theta, v, omega, x_r, y_r,
+        v_r, omega_r, kx, ky, k_turn)`` (the heading gain ``k_turn``, constant:
+        ``kth |v_r|`` or ``k3_heading``) and ``aicardi(x, y, theta, v, omega, x_r, y_r,
         theta_r, gamma, k, h)``, each returning ``(v_d_dot, omega_d_dot)`` (numpy;
         Aicardi's away from the goal and from ``alpha = 0``, where ``sin(alpha) /
         alpha`` is written as it stands).
@@ -193,7 +198,7 @@ def symbolic_rates():
 
     x, y, th, v, w, x_r, y_r, th_r, v_r, w_r = sp.symbols(
         "x y theta v omega x_r y_r theta_r v_r omega_r", real=True)
-    kx, ky, kth, gamma, k, h = sp.symbols("kx ky kth gamma k h", positive=True)
+    kx, ky, k_turn, gamma, k, h = sp.symbols("kx ky k_turn gamma k h", positive=True)
     flow = {x: v * sp.cos(th), y: v * sp.sin(th), th: w,
             x_r: v_r * sp.cos(th_r), y_r: v_r * sp.sin(th_r), th_r: w_r}
 
@@ -204,8 +209,8 @@ def symbolic_rates():
     e_y = -sp.sin(th) * (x_r - x) + sp.cos(th) * (y_r - y)
     e_th = th_r - th
     kan = (v_r * sp.cos(e_th) + kx * e_x,
-           w_r + ky * v_r * e_y + kth * sp.Abs(v_r) * sp.sin(e_th))
-    args = (x, y, th, v, w, x_r, y_r, th_r, v_r, w_r, kx, ky, kth)
+           w_r + ky * v_r * e_y + k_turn * sp.sin(e_th))
+    args = (x, y, th, v, w, x_r, y_r, th_r, v_r, w_r, kx, ky, k_turn)
     kanayama = sp.lambdify(args, [rate(z) for z in kan], "numpy")
 
     x_g = sp.cos(th_r) * (x - x_r) + sp.sin(th_r) * (y - y_r)
@@ -223,7 +228,7 @@ def symbolic_rates():
 
 
 def difference_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law,
-                     still_speed=1e-9, step=1e-5):
+                     still_speed=1e-9, step=1e-5, turning=0.0):
     """``z_d_dot`` as a central difference of the compiled ``z_d``
     (:func:`~polarsmc.laws.velocity.desired_velocities`) along the exact flow of the
     kinematics, robot and reference each on its arc for ``+-step``.
@@ -240,6 +245,8 @@ def difference_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law
         As in :func:`~polarsmc.laws.velocity.desired_velocities`.
     step : float
         Half-width of the difference (s).
+    turning : float
+        As in :func:`~polarsmc.laws.velocity.desired_velocities`.
 
     Returns
     -------
@@ -257,6 +264,7 @@ def difference_rates(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, law
     def z_d(h):
         q = reference_step(x, y, theta, v, omega, h)
         q_r = reference_step(x_r, y_r, theta_r, v_r, omega_r, h)
-        return np.array(desired_velocities(*q, *q_r, v_r, omega_r, law, still_speed))
+        return np.array(desired_velocities(*q, *q_r, v_r, omega_r, law, still_speed,
+                                           turning))
 
     return (z_d(step) - z_d(-step)) / (2.0 * step)

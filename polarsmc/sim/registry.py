@@ -232,8 +232,8 @@ def supervised_control(controller, mode, x, y, theta, v, omega, x_r, y_r, theta_
                        omega_r, gains, opt):
     """The input ``(u1, u2, s1, s2)`` of a supervised controller with its own laws
     (:func:`own_laws`) in ``mode``."""
-    return velocity.control(x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r, gains,
-                            opt)
+    return velocity.control(mode, x, y, theta, v, omega, x_r, y_r, theta_r, v_r, omega_r,
+                            gains, opt)
 
 
 @njit(cache=True, inline="always")
