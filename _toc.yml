@@ -16,6 +16,7 @@ chapters:
   - file: book/11_actuators
   - file: book/12_comparison
   - file: book/13_repaired
+  - file: book/14_velocity
   - file: book/14_animation
   - file: book/15_tables
   - file: book/16_environment

@@ -28,7 +28,7 @@ the reference is still (``|v_r| <= Switching.still_speed``; the supervisor's own
   ``V_dot = -kx e_x^2 - (kth / ky) |v_r| sin^2 e_theta`` for either sign of ``v_r``
   (Kanayama's own form has ``v_r`` there, and ``V`` grows for ``v_r < 0``).  The
   device, a heading gain that is a positive function of the reference's speed, is the
-  one of the tracking laws of :cite:t:`canudas1996` (their ``k_3(v_r, omega_r) > 0``);
+  one of the tracking laws of :cite:t:`canudas1993` (their ``k_3(v_r, omega_r) > 0``);
   the sympy derivation is :mod:`polarsmc.oracles.velocity_proof`;
 * a still reference: Aicardi et al.'s posture law :cite:p:`aicardi1995`
   (:func:`polarsmc.laws.aicardi.aicardi_law`), with
