@@ -38,6 +38,12 @@ def test_the_envelope_holds_under_the_worst_disturbance_and_fails_without_its_bo
     assert envelope_excess(r, Gains(), o.boundary_layer) <= 1e-5     # rtol |s(0)|
     # foil: the envelope of a disturbance-free loop (fm = 0) is beaten by the worst case
     assert envelope_excess(r, Gains(fm1=0.0, fm2=0.0), o.boundary_layer) > 1e-3
+    # across Table I's switch to the heading row (Scenario 2) s jumps, and the
+    # envelope starts again there
+    r = simulate(scenario(2), options=o, disturbance=Disturbance(kind="worst"),
+                 duration=6.0, record_interval=1e-3)
+    assert len(np.unique(r["mode"][0])) == 2
+    assert envelope_excess(r, Gains(), o.boundary_layer) <= 1e-5
 
 
 def test_the_kinematic_lyapunov_function_switches_with_the_reference():

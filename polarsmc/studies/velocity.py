@@ -122,6 +122,9 @@ def envelope_excess(result, gains: Gains = Gains(), width: float = 0.05,
     """The most that ``|s_i|`` along a recorded run exceeds its :func:`envelope` (<= 0
     where the reaching bound holds), over both components.
 
+    ``z_d`` jumps where Table I's mode or the reference's velocities change, and ``s``
+    with it: the envelope starts again from the first record after each change.
+
     Parameters
     ----------
     result : SimResult
@@ -137,14 +140,17 @@ def envelope_excess(result, gains: Gains = Gains(), width: float = 0.05,
     -------
     float
     """
-    t = result.time
     ok = ~np.isnan(result["s1"][run])
+    t = result.time[ok]
+    keys = np.stack([result[n][run][ok] for n in ("mode", "v_r", "omega_r")], axis=1)
+    starts = np.r_[0, np.flatnonzero(np.any(keys[1:] != keys[:-1], axis=1)) + 1, len(t)]
     worst = -np.inf
     for name, q, p, fm in (("s1", gains.q1, gains.p1, gains.fm1),
                            ("s2", gains.q2, gains.p2, gains.fm2)):
         s = result[name][run][ok]
-        bound = envelope(t[ok] - t[0], s[0], q, p, fm, width)
-        worst = max(worst, float(np.max(np.abs(s) - bound)))
+        for a, b in zip(starts[:-1], starts[1:]):
+            bound = envelope(t[a:b] - t[a], s[a], q, p, fm, width)
+            worst = max(worst, float(np.max(np.abs(s[a:b]) - bound)))
     return worst
 
 
