@@ -244,3 +244,16 @@ def test_the_cli_runs_it_like_the_api(capsys):
     api = simulate(scenario(3), duration=2.0, record_interval=None, disturbance=NONE,
                    options=Options(controller="velocity"))
     assert json.loads(out)["position_error"] == api.summary_records()[0]["position_error"]
+
+
+def test_it_runs_under_actuator_limits_as_the_others_do():
+    from polarsmc import Actuators
+
+    free = simulate(scenario(3), options=Options(controller="velocity"), disturbance=NONE,
+                    duration=10.0, record_interval=None).summary_records()[0]
+    act = Actuators(torque=0.5 * free["peak_torque"])
+    r = simulate(scenario(3), options=Options(controller="velocity"), disturbance=NONE,
+                 duration=10.0, record_interval=None, actuators=act)
+    row = r.summary_records()[0]
+    assert r.status == ["ok"] and row["saturated_time"] > 0.0
+    assert row["peak_torque"] <= act.torque * (1 + 1e-9)
