@@ -44,8 +44,8 @@ heading gain ``k3_heading`` of :class:`~polarsmc.sim.params.Gains`:
 error is held, not corrected, as in the paper's heading mode).  Aicardi et al.'s law
 alone, near the goal, turns the robot about under a disturbance: its rates divide by
 the distance, and the direction of a goal a fraction of a millimetre away is what the
-disturbance sets.  Aicardi et al.'s rates divide by the distance ``e``; as the
-paper's law divides by ``max(rho, rho_eps)``, they divide by ``max(e, rho_eps)``, so that
+disturbance sets.  Where those rates divide by ``e``, they divide by
+``max(e, rho_eps)``, as the paper's law divides by ``max(rho, rho_eps)``, so that
 ``z_d_dot`` is exact for ``e >= rho_eps`` (1 cm by default).
 """
 

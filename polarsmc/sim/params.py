@@ -373,8 +373,10 @@ class Velocity:
     condition, the velocity surface's ``A`` being ``I``); this record holds the gains of
     the two kinematic laws that give ``z_d``: Kanayama et al.'s tracking law with
     ``|v_r|`` on the heading term (a moving reference) and Aicardi et al.'s posture law
-    (a still one).  The defaults are those of :class:`Kanayama` and :class:`Aicardi`, so
-    that the velocity loop is the only difference from those comparison controllers.
+    (a still one).  In Table I's heading row ``z_d`` is Kanayama et al.'s law at the
+    still reference with :attr:`Gains.k3_heading` as its heading gain.  The defaults
+    are those of :class:`Kanayama` and :class:`Aicardi`, so that the velocity loop is
+    the only difference from those comparison controllers.
 
     Parameters
     ----------
@@ -718,9 +720,11 @@ class Options:
         (:func:`polarsmc.sim.registry.applies`; :func:`~polarsmc.sim.simulate.simulate` refuses
         other cases).
         ``"velocity"``: a sliding surface on the velocity error, ``s = z - z_d``, over
-        Kanayama et al.'s law with ``|v_r|`` (a moving reference) or Aicardi et al.'s
-        (a still one), under Table I's supervisor, with ``Q``, ``P`` of :class:`Gains`
-        and the kinematic gains of :class:`Velocity` (:mod:`polarsmc.laws.velocity`).
+        Kanayama et al.'s law with ``|v_r|`` (a moving reference), Aicardi et al.'s (a
+        still one) or, in Table I's heading row, the turn to the reference's heading,
+        under Table I's supervisor, with ``Q``, ``P`` and ``k3_heading`` of
+        :class:`Gains` and the kinematic gains of :class:`Velocity`
+        (:mod:`polarsmc.laws.velocity`).
     kanayama : Kanayama
         Gains of Kanayama et al.'s law.
     dixon : Dixon
