@@ -79,3 +79,19 @@ def test_the_cost_table_has_one_row_per_law_and_scenario():
     assert t.index.names == ["law", "scenario"] and len(t) == 18
     assert t.loc["velocity", "converged"].all()
     assert (t["peak_torque"] > 0).all()
+
+
+def test_with_the_signum_s_reaches_zero_by_the_proved_time_up_to_the_sampling():
+    g = Gains()
+    o = Options(controller="velocity", signum="sign")
+    r = simulate(scenario(3), options=o, disturbance=Disturbance(kind="worst"),
+                 duration=3.0, record_interval=1e-3)
+    s = np.stack([r["s1"][0], r["s2"][0]])
+    T = max(reaching_time(s[i, 0], q, p, fm) for i, (q, p, fm) in
+            enumerate(((g.q1, g.p1, g.fm1), (g.q2, g.p2, g.fm2))))
+    after = r.time > T + o.dt
+    # the sampled signum chatters by one control period's worth of |s_dot|
+    chatter = o.dt * (max(g.p1, g.p2) + max(g.fm1, g.fm2))
+    assert np.abs(s[:, after]).max() <= 2 * chatter
+    # foil: before the proved time s is far from zero
+    assert np.abs(s[:, r.time < 0.5 * T]).max() > 100 * chatter
