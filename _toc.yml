@@ -16,6 +16,7 @@ chapters:
   - file: book/11_actuators
   - file: book/12_comparison
   - file: book/13_repaired
+  - file: book/14_velocity
   - file: book/15_conclusions
   - file: book/16_animation
   - file: book/17_tables
