@@ -236,3 +236,19 @@ def test_verify_checks_a_stored_map_by_a_sample_and_catches_a_changed_run(where,
     monkeypatch.setattr(regions, "RECHECK_MIN", 16)  # the whole 16-run map
     with pytest.raises(store.StoreMismatch, match="16 of its 16 runs re-run"):
         regions.region_map("point", n=4, headings=1, options=Options(dt=1e-2))
+
+
+def test_the_command_line_never_uses_the_store(where, tmp_path, capsys):
+    from polarsmc.outputs.cli import main
+    from polarsmc.studies import regions
+
+    regions.region_map("point", n=2, headings=1, options=Options(dt=1e-2))
+    entries = sorted(where.glob("region_map-*.pkl"))
+    assert len(entries) == 1
+    with store.disabled():
+        assert store.directory() is None
+    assert store.directory() == where
+    code = main(["sweep", "--map", "point", "--grid", "2", "--headings", "1",
+                 "--no-progress", "--out", str(tmp_path / "m.csv")])
+    assert code == 0, capsys.readouterr().err
+    assert sorted(where.glob("region_map-*.pkl")) == entries   # nothing new written

@@ -788,7 +788,9 @@ def main(argv=None) -> int:
             raise UsageError("standard output is closed (>&-); nothing could be "
                              "reported: give it a file or /dev/null")
         command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
-        return command(args)
+        from ..studies.store import disabled
+        with disabled():                # the CLI computes what it is asked, every time
+            return command(args)
     except (UsageError, ParameterError) as exc:
         return _error(f"error: {exc}", 2)
     except WorkerDied as exc:

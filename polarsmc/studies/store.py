@@ -21,7 +21,8 @@ book prints (chapter "Environment") so that a reader sees where a number came fr
 Where.  ``$POLARSMC_STORE`` names the directory, or ``off``.  Unset, the store is
 ``_build/results`` of the source checkout the package runs from (a directory holding
 ``pyproject.toml`` and ``environment.lock``); an installed package has no store unless
-the variable names one.  Nothing in the store is committed: a clean build computes
+the variable names one.  The command line never uses it (:func:`disabled`): a
+``polarsmc sweep`` computes what it is asked.  Nothing in the store is committed: a clean build computes
 every number.
 
 Modes.  ``$POLARSMC_STORE_MODE=verify`` checks every entry once in the new process (the
@@ -34,6 +35,7 @@ difference raises :class:`StoreMismatch`.  This is the reproducibility check of
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import enum
 import fcntl
@@ -49,7 +51,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["stored", "canonical", "directory", "package_key", "records", "label", "prune",
-           "records_markdown", "StoreMismatch"]
+           "records_markdown", "disabled",
+           "StoreMismatch"]
 
 PACKAGE = Path(__file__).resolve().parents[1]
 ROOT = PACKAGE.parent
@@ -82,6 +85,26 @@ def _who() -> str:
     return _LABEL[0] or f"process {os.getpid()}"
 
 
+_OFF = [0]
+
+
+@contextlib.contextmanager
+def disabled():
+    """Within this block the store is off: every study is computed (the CLI's commands).
+
+    Examples
+    --------
+    >>> with disabled():
+    ...     directory() is None
+    True
+    """
+    _OFF[0] += 1
+    try:
+        yield
+    finally:
+        _OFF[0] -= 1
+
+
 def directory() -> Path | None:
     """The store's directory, or None when the store is off.
 
@@ -91,6 +114,8 @@ def directory() -> Path | None:
         ``$POLARSMC_STORE`` unless it is ``off`` or empty; else ``_build/results`` of
         the source checkout, if the package runs from one; else None.
     """
+    if _OFF[0]:
+        return None
     env = os.environ.get("POLARSMC_STORE")
     if env is not None:
         return None if env.strip().lower() in ("", "off") else Path(env)
