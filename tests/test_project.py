@@ -331,3 +331,16 @@ def test_a_project_file_enters_the_key_of_the_notebooks_that_name_it(tmp_path):
     plain = dl.notebook_keys(notebooks, tmp_path)
     (tmp_path / "benchmarks" / "data.json").write_text('{"s": 2}\n')
     assert dl.notebook_keys(notebooks, tmp_path) == plain
+
+
+def test_every_chapter_names_itself_in_the_results_store():
+    """A chapter that asks for a stored study must say which chapter it is, so that the
+    Environment page can tell the reader where each number was computed."""
+    unlabelled = []
+    for nb in sorted((ROOT / "book").glob("*.ipynb")):
+        cells = json.loads(nb.read_text())["cells"]
+        code = [("".join(c["source"]) if isinstance(c["source"], list) else c["source"])
+                for c in cells if c["cell_type"] == "code"]
+        if code and f'polarsmc.studies.store.label("{nb.stem}")' not in code[0]:
+            unlabelled.append(nb.name)
+    assert not unlabelled, f"first code cell does not call store.label: {unlabelled}"
