@@ -102,7 +102,11 @@ def _step_limit(t, t_stop, st, v_r, rec_dt, opt, seg_t, n_seg):
     """The largest step allowed from ``t``: no crossing of a boundary the loop must see."""
     limit = min(t_stop, t + opt.max_step)
     if rec_dt > 0.0:
-        limit = min(limit, (math.floor(t / rec_dt + 1e-9) + 1.0) * rec_dt)
+        t_rec = (math.floor(t / rec_dt + 1e-9) + 1.0) * rec_dt
+        # t + max_step a rounding short of the record instant ends on it: with max_step =
+        # rec_dt the shortfalls add up, step after step, beyond the tolerance of the
+        # record test (1e-9 dt), and every record is skipped until the block's end
+        limit = t_rec if limit >= t_rec - 1e-9 * opt.dt and t_rec <= t_stop else limit
     if opt.f_period > 0.0:
         limit = min(limit, (math.floor(t / opt.f_period + 1e-9) + 1.0) * opt.f_period)
     for m in range(1, n_seg):
