@@ -30,7 +30,6 @@ def test_six_scenarios_agree_with_the_finely_sampled_system():
         assert abs(a["settling_time"] - b["settling_time"]) < 0.02, (a, b)
 
 
-
 @pytest.mark.parametrize("duration, interval", [(120.0, 0.01), (120.0, 0.02), (60.0, 0.01)])
 def test_every_record_of_an_ok_run_is_finite(duration, interval):
     """A robot at rest takes steps of ``max_step``: with ``max_step`` the record interval,
@@ -41,6 +40,7 @@ def test_every_record_of_an_ok_run_is_finite(duration, interval):
     assert r.status == ["ok"] * 6
     assert np.isfinite(r.signals).all(), [int((~np.isfinite(s).all(axis=1)).sum())
                                           for s in r.signals]
+
 
 @pytest.fixture(scope="module")
 def random_cases():
