@@ -50,21 +50,33 @@ def test_another_argument_is_another_question(where):
     assert len(calls) == 3
 
 
-def test_a_change_to_the_package_recomputes(where, monkeypatch):
+def test_a_change_to_what_the_study_runs_recomputes(where, monkeypatch):
     calls = []
     study = counting(calls)
     study(1.0)
-    monkeypatch.setattr(store, "package_key", lambda: "another package")
+    monkeypatch.setattr(store, "study_key", lambda path: "another version")
     study(1.0)
     assert len(calls) == 2
 
 
-def test_the_package_key_covers_every_package_file():
-    key = store.package_key()
-    assert len(key) == 64
-    # the key reads the files: a store beside a copy of one more file would differ
-    files = [p for p in store.PACKAGE.rglob("*.py") if "__pycache__" not in p.parts]
-    assert Path(store.__file__).resolve() in [p.resolve() for p in files]
+def test_the_key_follows_the_files_a_study_runs_and_no_others(tmp_path, monkeypatch):
+    import shutil
+
+    copy = tmp_path / "polarsmc"
+    shutil.copytree(store.PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(store, "PACKAGE", copy)
+    regions = copy / "studies" / "regions.py"
+    names = {p.relative_to(copy).as_posix() for p in store.dependencies(regions)}
+    assert {"studies/regions.py", "sim/sampled.py", "laws/sliding.py",
+            "sim/registry.py", "laws/velocity.py"} <= names
+    assert "outputs/plotting.py" not in names and "studies/claims.py" not in names
+    first = store.study_key.__wrapped__(regions)
+    with open(copy / "outputs" / "plotting.py", "a") as f:        # not run by the map
+        f.write("\n# an edit\n")
+    assert store.study_key.__wrapped__(regions) == first
+    with open(copy / "laws" / "sliding.py", "a") as f:            # the law: run
+        f.write("\n# an edit\n")
+    assert store.study_key.__wrapped__(regions) != first
 
 
 def test_a_damaged_entry_is_computed_again(where):
@@ -168,13 +180,13 @@ def test_records_say_who_computed_and_who_read(where):
     assert row.computed_by == "chapter A" and "chapter B" in row.read_by
 
 
-def test_prune_deletes_only_another_package_s_entries(where, monkeypatch):
+def test_prune_deletes_only_outdated_entries(where, monkeypatch):
     calls = []
     study = counting(calls)
     study(1.0)
-    monkeypatch.setattr(store, "package_key", lambda: "another package")
+    monkeypatch.setattr(store, "study_key", lambda path: "another version")
     study(2.0)
-    assert store.prune() == 1                      # the first package's entry
+    assert store.prune() == 1                      # the first version's entry
     study(2.0)
     assert calls == [1.0, 2.0]                     # the current entry was kept
     monkeypatch.undo()

@@ -3,8 +3,10 @@
 A function decorated with :func:`stored` (a region map, the ledger, a long batch) looks
 its result up before computing it.  The entry's key is a SHA-256 of
 
-* every file of the package (``polarsmc/**/*.py``), so any change to a law, a kernel or a
-  study recomputes everything that may depend on it;
+* every package file the study's module may run (:func:`dependencies`: the module and
+  the package modules it imports, transitively), so a change to a law, a kernel or the
+  study itself recomputes everything that depends on it, and a change to a plot or to
+  another study recomputes nothing;
 * ``environment.lock`` beside the package, so another numba or NumPy does too;
 * the study's name and its arguments, defaults filled in, written out canonically
   (:func:`canonical`: floats by ``repr``, which round-trips, dataclasses field by field,
@@ -50,9 +52,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["stored", "canonical", "directory", "package_key", "records", "label", "prune",
-           "records_markdown", "disabled",
-           "StoreMismatch"]
+__all__ = ["stored", "canonical", "directory", "package_key", "dependencies", "study_key",
+           "records", "label", "prune", "records_markdown", "disabled", "StoreMismatch"]
 
 PACKAGE = Path(__file__).resolve().parents[1]
 ROOT = PACKAGE.parent
@@ -124,6 +125,23 @@ def directory() -> Path | None:
     return None
 
 
+def _name(path: Path) -> str:
+    path = Path(path).resolve()
+    return path.relative_to(PACKAGE).as_posix() if path.is_relative_to(PACKAGE) \
+        else str(path)
+
+
+def _files(paths) -> str:
+    h = hashlib.sha256()
+    for path in sorted(paths):
+        h.update(_name(path).encode() + b"\0")
+        h.update(hashlib.sha256(path.read_bytes()).digest())
+    lock = ROOT / "environment.lock"
+    if lock.is_file():
+        h.update(b"lock\0" + hashlib.sha256(lock.read_bytes()).digest())
+    return h.hexdigest()
+
+
 @functools.lru_cache(maxsize=1)
 def package_key() -> str:
     """SHA-256 of the package's Python files and of the lock beside it.
@@ -133,16 +151,63 @@ def package_key() -> str:
     str
         64 hex digits; it changes when any file of the package or the lock does.
     """
-    h = hashlib.sha256()
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if "__pycache__" in path.parts:
-            continue
-        h.update(str(path.relative_to(PACKAGE)).encode() + b"\0")
-        h.update(hashlib.sha256(path.read_bytes()).digest())
-    lock = ROOT / "environment.lock"
-    if lock.is_file():
-        h.update(b"lock\0" + hashlib.sha256(lock.read_bytes()).digest())
-    return h.hexdigest()
+    return _files(p for p in PACKAGE.rglob("*.py") if "__pycache__" not in p.parts)
+
+
+def dependencies(path) -> list[Path]:
+    """The package files a study's module may run: the module, every package module it
+    imports, transitively (any ``import`` statement, top-level or inside a function:
+    :mod:`polarsmc.base.numba_cache`'s scan), and every ``__init__.py``.
+
+    Parameters
+    ----------
+    path : str or Path
+        A module file of the package.
+
+    Returns
+    -------
+    list of Path
+        Sorted.  A law, a kernel or a parameter record that a study runs is in it; an
+        output module (plotting, the CLI) or another study it does not import is not.
+        For a module outside the package: it and every package file.
+
+    Examples
+    --------
+    >>> names = {p.name for p in dependencies(PACKAGE / "studies" / "regions.py")}
+    >>> {"regions.py", "sampled.py", "sliding.py"} <= names, "plotting.py" in names
+    (True, False)
+    """
+    from ..base.numba_cache import _scan
+
+    start = Path(path).resolve()
+    everything = {p for p in PACKAGE.rglob("*.py") if "__pycache__" not in p.parts}
+    if not start.is_file():                   # defined interactively: no file to read
+        return sorted(everything)
+    if not start.is_relative_to(PACKAGE):     # a study of a user's (or a test's) own
+        return sorted(everything | {start})
+    covered, todo = {start}, [start]
+    while todo:
+        for q in _scan(PACKAGE, todo.pop())[1] - covered:
+            covered.add(q)
+            todo.append(q)
+    return sorted(covered | {p for p in everything if p.name == "__init__.py"})
+
+
+@functools.lru_cache(maxsize=None)
+def study_key(path) -> str:
+    """SHA-256 of :func:`dependencies` of a study's module and of the lock.
+
+    Parameters
+    ----------
+    path : str or Path
+        The study's module file.
+
+    Returns
+    -------
+    str
+        64 hex digits; it changes when a file the study may run changes, or the lock.
+    """
+    return _files(dependencies(path))
 
 
 def canonical(value):
@@ -201,8 +266,9 @@ def canonical(value):
     raise TypeError(f"a stored study's argument must be data, got {type(value).__name__}")
 
 
-def _key(name: str, arguments: dict) -> str:
-    text = json.dumps([package_key(), name, canonical(arguments)], separators=(",", ":"))
+def _key(name: str, arguments: dict, source: str) -> str:
+    text = json.dumps([study_key(source), name, canonical(arguments)],
+                      separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -245,11 +311,11 @@ def _note(meta: Path, update: dict) -> None:
     os.replace(tmp, meta)
 
 
-def _lookup(name: str, arguments: dict, compute, check=None):
+def _lookup(name: str, arguments: dict, compute, check=None, source=None):
     where = directory()
     if where is None:
         return compute()
-    key = _key(name, arguments)
+    key = _key(name, arguments, source)
     where.mkdir(parents=True, exist_ok=True)
     path = where / f"{name}-{key[:20]}.pkl"
     meta = path.with_suffix(".json")
@@ -291,7 +357,8 @@ def _lookup(name: str, arguments: dict, compute, check=None):
                              "verify_seconds": round(seconds, 2)})
                 return result
             _write(path, fresh)
-            _note(meta, {"study": name, "key": key, "package": package_key(),
+            _note(meta, {"study": name, "key": key, "depends": study_key(source),
+                         "source": _name(source),
                          "computed_by": _who(),
                          "seconds": round(seconds, 2),
                          "arguments": json.dumps(canonical(arguments))[:2000]})
@@ -331,6 +398,7 @@ def stored(name: str | None = None, *, ignore: tuple[str, ...] = (), check=None)
     """
     def decorate(fn):
         signature = inspect.signature(fn)
+        source = inspect.getsourcefile(fn) or "<interactive>"
         study = name or f"{fn.__module__.rsplit('.', 1)[-1]}.{fn.__qualname__}"
 
         @functools.wraps(fn)
@@ -338,7 +406,7 @@ def stored(name: str | None = None, *, ignore: tuple[str, ...] = (), check=None)
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
             arguments = {k: v for k, v in bound.arguments.items() if k not in ignore}
-            return _lookup(study, arguments, lambda: fn(*args, **kwargs), check)
+            return _lookup(study, arguments, lambda: fn(*args, **kwargs), check, source)
 
         wrapper.uncached = fn
         wrapper.study = study
@@ -381,7 +449,7 @@ def records(where: Path | None = None):
 
 
 def prune(where: Path | None = None) -> int:
-    """Delete the entries computed by another version of the package or lock.
+    """Delete the entries computed from other versions of their study's files or the lock.
 
     Parameters
     ----------
@@ -399,8 +467,10 @@ def prune(where: Path | None = None) -> int:
     gone = 0
     for meta in where.glob("*.json"):
         try:
-            current = json.loads(meta.read_text()).get("package") == package_key()
-        except (OSError, ValueError):
+            record = json.loads(meta.read_text())
+            source = PACKAGE / record["source"]       # absolute for one outside
+            current = source.is_file() and record.get("depends") == study_key(source)
+        except (OSError, ValueError, KeyError, TypeError):
             current = False
         if not current:
             for suffix in (".pkl", ".json", ".lock"):
