@@ -113,3 +113,26 @@ def test_a_verdict_on_one_scenario_names_it(key):
     assert "Scenario 4" in v
     # the foil: a failing check gives no such sentence
     assert decide(key, {}, **{n: n != names[0] for n in names}) == "fails"
+
+
+def _vmap(converged, diverged=0, stalled=0, singular=0):
+    return {"converged": converged, "diverged": diverged, "stalled": stalled,
+            "singular": singular}
+
+
+def test_the_velocity_row_says_holds_only_for_what_its_maps_show():
+    paper = {m: _vmap(0.9) for m in ("line", "far-line", "circle", "point")}
+    every = {m: _vmap(1.0) for m in paper}
+    c = claims._velocity(paper, every, True)
+    assert c.verdict.startswith("holds: every start")
+    slow = {**every, "line": _vmap(0.9995)}           # a few runs not settled
+    c = claims._velocity(paper, slow, True)
+    assert c.verdict.startswith("holds on the six scenarios") and "99.95%" in c.verdict
+    assert "line map" in c.verdict and not c.checks.every_start
+    # the foils: a map below the paper's law's share, a lost run, a missed scenario
+    worse = {**every, "point": _vmap(0.8)}
+    assert claims._velocity(paper, worse, True).verdict.startswith("fails")
+    lost = {**slow, "circle": _vmap(0.999, diverged=1)}
+    v = claims._velocity(paper, lost, True).verdict
+    assert v.startswith("fails") and "diverges" in v
+    assert claims._velocity(paper, every, False).verdict.startswith("fails")

@@ -549,6 +549,39 @@ def _region(maps):
                   {**_map_evidence("line map", line), **_map_evidence("far-line map", far)})
 
 
+@_rule("velocity", "every_start", "at_least_paper", "none_lost", "six")
+def _velocity_verdict(c: Checks, ev: dict) -> str:
+    worst = ev["velocity worst map"]
+    if c.every_start and c.six:
+        return ("holds: every start of the four headline maps and all six scenarios "
+                "converge")
+    if c.at_least_paper and c.none_lost and c.six:
+        return (f"holds on the six scenarios; on every map at least as many starts "
+                f"converge as under the paper's law, and none diverges or stalls; the "
+                f"lowest share, {ev['velocity worst share']:.2%} on the {worst} map, "
+                f"leaves runs not settled by the horizon")
+    return "fails: " + "; ".join(str(k) for k, v in c.items() if not v)
+
+
+def _velocity(paper_maps: dict, velocity_maps: dict, six_converged: bool):
+    worst = min(velocity_maps, key=lambda m: velocity_maps[m]["converged"])
+    lost = sum(velocity_maps[m][k] for m in velocity_maps
+               for k in ("diverged", "stalled", "singular"))
+    checks = Checks(
+        every_start=("continuous time, the four headline maps: every start converges",
+                     all(m["converged"] >= 1.0 for m in velocity_maps.values())),
+        at_least_paper=("on each map at least the paper's law's share converges",
+                        all(velocity_maps[m]["converged"] >= paper_maps[m]["converged"]
+                            for m in velocity_maps)),
+        none_lost=("no run of the maps diverges, stalls or stops singular", lost == 0),
+        six=(f"the six scenarios (1 ms, Gaussian f) end within "
+             f"{_cm(CONVERGED.distance)} / {CONVERGED.heading:g} rad", six_converged))
+    return _claim("velocity", "beyond the paper: a sliding surface on the velocity errors "
+                  "(chapter 14) converges where the paper's law does", "velocity-maps",
+                  checks, {"velocity worst map": worst,
+                           "velocity worst share": velocity_maps[worst]["converged"]})
+
+
 @_rule("large", "all_converge", "most_converge", "sampled", shown=("sampled",))
 def _large_verdict(c: Checks, ev: dict) -> str:
     if c.all_converge:
@@ -616,16 +649,22 @@ def ledger(seed: int = 0) -> list[Claim]:
     -------
     list of Claim
     """
-    from .regions import headline_map, map_verdict
+    from .regions import MAPS, headline_map, map_verdict
 
     six = simulate(scenarios(), seed=seed, record_interval=0.01)
     S = _summary(six)
     # the headline maps (continuous time), which the region chapter shares
     maps = {name: map_verdict(headline_map(name, "chwa", "continuous"), near=NEAR)
             for name in ("line", "far-line")}
+    every = {name: map_verdict(headline_map(name, "chwa", "continuous"), near=NEAR)
+             for name in MAPS}
+    proved = {name: map_verdict(headline_map(name, "velocity", "continuous"), near=NEAR)
+              for name in MAPS}
+    fast = simulate(scenarios(), options=Options(controller="velocity"), seed=seed)
     return [_theorem1(maps), _heading(S), _n_surface(S), _heading_mode(), _chattering(),
             _remark1(S), _remark2(), _remark3(six, S), _scenario4(six), _scenario5(six),
-            _region(maps), _large_errors(), _disturbances(), _vibration()]
+            _region(maps), _large_errors(), _disturbances(), _vibration(),
+            _velocity(every, proved, bool(CONVERGED.met(fast.summary()).all()))]
 
 
 def ledger_table(claims: list[Claim]) -> str:
