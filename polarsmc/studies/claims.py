@@ -560,7 +560,11 @@ def _velocity_verdict(c: Checks, ev: dict) -> str:
                 f"converge as under the paper's law, and none diverges or stalls; the "
                 f"lowest share, {ev['velocity worst share']:.2%} on the {worst} map, "
                 f"leaves runs not settled by the horizon")
-    return "fails: " + "; ".join(str(k) for k, v in c.items() if not v)
+    missed = {"at_least_paper": "on a map fewer starts converge than under the paper's law",
+              "none_lost": "a run of the maps diverges, stalls or stops singular",
+              "six": "a scenario ends outside the tolerance"}
+    return "fails: " + "; ".join(text for name, text in missed.items()
+                                 if not getattr(c, name))
 
 
 def _velocity(paper_maps: dict, velocity_maps: dict, six_converged: bool):
