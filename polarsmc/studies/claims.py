@@ -252,7 +252,7 @@ def _theorem1(maps):
         exact=("exact reading (20) as printed, continuous time: all six converge",
                _converged(replace(CONT, derivative="exact"))[1].all()),
         line_map=(f"continuous time, line map: {_starts(LINE_SHARE)}", line >= LINE_SHARE))
-    return _claim("theorem1", "Theorem 1: $\\rho_e, \\phi_e \\to 0$ and $\\theta_e$ bounded",
+    return _claim("theorem1", "Theorem 1: $\\rho_e, \\phi_e \\to 0$",
                   "theorem1-lyapunov", checks,
                   _map_evidence("line map", maps["line"]))
 
