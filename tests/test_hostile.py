@@ -172,9 +172,16 @@ def test_full_stdout_and_closed_pipe():
     assert p.wait() == 0 and "Traceback" not in err and "BrokenPipe" not in err
 
 
+def _as_at_a_terminal():
+    """In the child: SIGINT as a terminal gives it.  A test run started in the background
+    (``make test &``) inherits SIGINT ignored, and Python then never raises
+    KeyboardInterrupt: the test would measure how it was launched, not the CLI."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt_after(args, sig, delay):
     p = subprocess.Popen(CLI + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, cwd=ROOT)
+                         text=True, cwd=ROOT, preexec_fn=_as_at_a_terminal)
     time.sleep(delay)
     p.send_signal(sig)
     out, err = p.communicate(timeout=120)
@@ -208,7 +215,7 @@ def _interrupt_during(args, sig, phase, where):
     """Run the command line and, once it is simulating, or writing (a temporary output
     has appeared in ``where``), signal it; the work must not have ended first."""
     p = subprocess.Popen(MARKED + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, cwd=ROOT)
+                         text=True, cwd=ROOT, preexec_fn=_as_at_a_terminal)
     assert p.stdout.readline() == "simulating\n", p.communicate(timeout=120)
     while phase == "writing" and not any(q.name.endswith(".tmp") for q in where.iterdir()):
         assert p.poll() is None, "the work ended before it could be interrupted"

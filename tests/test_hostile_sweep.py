@@ -16,6 +16,12 @@ ROOT = Path(__file__).resolve().parents[1]
 HUGE = "99999999999999999999"
 
 
+def _as_at_a_terminal():
+    """In the child: SIGINT as a terminal gives it (a test run started in the background
+    inherits SIGINT ignored, and Python then never raises KeyboardInterrupt)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.fixture
 def no_cases(monkeypatch):
     """Fail the test if the sweep starts building its cases."""
@@ -121,7 +127,8 @@ def _sweep_then(tmp_path, act):
     out = tmp_path / "out" / "m.csv"
     marks = tmp_path / "marks"
     p = subprocess.Popen(_marked(marks) + SWEEP + ["--out", str(out)], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+                         stderr=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True,
+                         preexec_fn=_as_at_a_terminal)
     try:
         total = int(p.stdout.readline().split()[1])
         assert p.stdout.readline() == "chunk\n", p.communicate(timeout=120)

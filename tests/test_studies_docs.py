@@ -9,8 +9,11 @@ from numpydoc.docscrape import NumpyDocString
 
 MODULES = ["ablation", "near_origin", "reaching", "refinement", "scenario5", "tracking",
            "scenario_runs", "sensitivity_runs", "statements"]
+# the public functions and classes (a constant such as refinement.PASS_MARK is
+# documented by the comment beside it, which test_docs checks)
 PUBLIC = [(m, n) for m in MODULES
-          for n in importlib.import_module(f"polarsmc.studies.{m}").__all__]
+          for n in importlib.import_module(f"polarsmc.studies.{m}").__all__
+          if callable(getattr(importlib.import_module(f"polarsmc.studies.{m}"), n))]
 
 
 def _documented(section):

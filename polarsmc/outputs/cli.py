@@ -565,9 +565,11 @@ def _executor(args):
         def dask():
             try:
                 client = Client(args.scheduler, timeout=10)
-            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            except (OSError, TimeoutError, ValueError, TypeError, AssertionError) as exc:
                 # unreachable, or an address it cannot parse (no port, unknown scheme) or
-                # use (tls:// without a security configuration)
+                # use (tls:// without a security configuration); distributed's loop
+                # runner can also fail an internal assert when a client does not start
+                # (seen once under load with foo://x:1)
                 raise UsageError(f"cannot reach the dask scheduler {args.scheduler}: "
                                  f"{exc}") from None
             with client:
