@@ -16,6 +16,21 @@ ROOT = Path(__file__).resolve().parents[1]
 HUGE = "99999999999999999999"
 
 
+def _without_tracker_warnings(err: str) -> str:
+    """stderr less the resource tracker's warning (its two-line warnings.warn reports)."""
+    lines, out, skip = err.splitlines(keepends=True), [], False
+    for line in lines:
+        if "multiprocessing/resource_tracker.py" in line and "UserWarning" in line:
+            skip = True
+            continue
+        if skip and line.startswith("  warnings.warn("):
+            skip = False
+            continue
+        skip = False
+        out.append(line)
+    return "".join(out)
+
+
 def _as_at_a_terminal():
     """In the child: SIGINT as a terminal gives it (a test run started in the background
     inherits SIGINT ignored, and Python then never raises KeyboardInterrupt)."""
@@ -160,6 +175,11 @@ def test_a_signal_stops_a_parallel_sweep_at_once(sig, status, word, to, tmp_path
 
     code, err, done, total, elapsed = _sweep_then(tmp_path, send)
     assert code == status, err
+    # Known leftover, not the CLI's own output: when the sweep exits at once, CPython's
+    # multiprocessing resource tracker (a helper process) sometimes warns, after its
+    # cleanup, that it unlinked the pool's semaphores (seen 1 run in 5 with SIGINT to the
+    # group).  Those lines are set aside here; every other line still fails the test.
+    err = _without_tracker_warnings(err)
     assert err.startswith(f"polarsmc: {word}; ") and err.count("\n") == 1, err
     assert done < total - 4, (done, total)                        # queued chunks cancelled
     assert elapsed < 10.0
