@@ -56,3 +56,15 @@ def test_the_point_map_at_a_longer_horizon_adds_only_runs_that_settle_late():
         assert row["not settled at 60 s"] == \
             late["not settled at 15 s"] - late["converged by 60 s"]
         assert row["converged by 60 s"] <= 1.0
+
+
+def test_the_point_map_labels_the_kinematic_reading_and_runs_it():
+    t = point_at_horizon([0.0], n=2, kinematic=(0.0, 0.5), system="continuous")
+    assert list(t.index) == ["0.00", "0.00, kinematic", "0.50, kinematic"]
+    assert (t.loc["0.00"] == t.loc["0.00, kinematic"]).all()      # A = I: one law
+    from polarsmc.studies.regions import region_map
+    opt = Options(controller="repaired", system="continuous",
+                  repaired=Repaired(k0=0.5, reading="kinematic"))
+    table = region_map("point", n=2, options=opt)
+    assert t.loc["0.50, kinematic", "converged at 15 s"] == \
+        map_verdict(table)["converged"]

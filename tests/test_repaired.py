@@ -58,6 +58,28 @@ def test_the_repaired_controller_takes_its_own_k0_and_the_exact_reading():
     assert kernel_options(opt).derivative == 1       # Derivative.EXACT
 
 
+def test_the_kinematic_reading_of_the_repaired_gains_is_an_ablation_of_the_solve():
+    """``Repaired(reading="kinematic")`` keeps the repaired k0 and drops only the solve:
+    the kernel gets the kinematic code whatever ``Options.derivative`` says, at k0 = 0
+    (A = I) the run is the exact reading's bit for bit, and at k0 = 0.5 it is not."""
+    kin = Options(controller="repaired", derivative="exact",
+                  repaired=Repaired(reading="kinematic"))
+    assert kernel_options(kin).derivative == 0       # Derivative.KINEMATIC
+    assert law_gains(Gains(), kin).k0 == Repaired().k0
+    with pytest.raises(ParameterError, match="repaired reading must be one of"):
+        Repaired(reading="backward")
+
+    def run(k0, reading):
+        opt = Options(controller="repaired", system="continuous",
+                      repaired=Repaired(k0=k0, reading=reading))
+        return simulate(scenario(2), options=opt).to_frame().select_dtypes(
+            "number").to_numpy(dtype=float)
+
+    assert np.array_equal(run(0.0, "exact"), run(0.0, "kinematic"), equal_nan=True)
+    a, b = run(0.5, "exact"), run(0.5, "kinematic")
+    assert a.shape != b.shape or not np.array_equal(a, b, equal_nan=True)
+
+
 @settings(max_examples=300, deadline=None)
 @given(alpha=st.floats(-10, 10), sig_rho=st.floats(-1, 1), sig_phi=st.floats(-1, 1),
        s_theta=st.floats(-5, 5), sign2=st.sampled_from([1.0, -1.0]),

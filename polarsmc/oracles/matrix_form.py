@@ -136,8 +136,8 @@ def position_law(q_c, z_c, q_r, z_r, gains, options=Options(), kind="M"):
     r = (Mc_dot @ (qr_dot - K * e) + Mc @ (qr_ddot - K * e_dot)
          - (Mr_dot @ qr_dot + Mr @ qr_ddot) - bracket_kin
          - Q * s - P * _switch(s, signum, width))
-    if (not spec(options.controller).exact
-            and Derivative.from_name(options.derivative) == Derivative.KINEMATIC):
+    if Derivative.from_name(spec(options.controller).derivative(options)) \
+            == Derivative.KINEMATIC:
         return r, s, 1.0
     A = np.eye(2) + k0 * h_dash * np.outer(g, [0.0, 1.0])
     return np.linalg.solve(A, r), s, float(np.linalg.det(A))

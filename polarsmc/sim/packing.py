@@ -86,7 +86,7 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
     act = Actuators() if actuators is None else actuators
     f_period = 0.0 if d.kind == "none" else (o.dt if d.sample_period is None
                                              else d.sample_period)
-    derivative = "exact" if entry.exact else o.derivative
+    derivative = entry.derivative(o)
     return KernelOptions(
         dt=o.dt, substeps=o.substeps, signum=int(Signum.from_name(o.signum)),
         width=o.boundary_layer, derivative=int(Derivative.from_name(derivative)),

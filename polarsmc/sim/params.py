@@ -34,7 +34,8 @@ from ..base.enums import Provenance as _P
 from ..base.enums import about as _about
 
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
-           "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "amplified_bounds", "Actuators",
+           "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "REPAIRED_READINGS",
+           "amplified_bounds", "Actuators",
            "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS",
            "DISTURBANCE_KINDS", "parameter_table",
            "check_finite", "check_positive", "check_nonnegative", "check_int", "check_bool", "check_choice"]
@@ -444,6 +445,9 @@ def amplified_bounds(k0: float, fm1: float, fm2: float) -> tuple[float, float]:
 #: keeps ``D = 1 + k0 sgn(s_theta) g2 >= 1 - sqrt(2) k0 > 0``.
 REPAIRED_K0_MAX = 1.0 / math.sqrt(2.0)
 
+#: The readings of ``d/dt |s_theta|`` :class:`Repaired` accepts (:attr:`Repaired.reading`).
+REPAIRED_READINGS = ("exact", "kinematic")
+
 
 @dataclass(frozen=True)
 class Repaired:
@@ -451,7 +455,7 @@ class Repaired:
 
     The repaired controller is Table I's: the surfaces (17)/(32), the laws (20)/(33) read
     exactly (the 2x2 system in ``u`` solved, ``derivative="exact"`` whatever
-    ``Options.derivative`` says) and the heading controller (34)/(35), with ``k0`` taken
+    ``Options.derivative`` says; ``reading="kinematic"`` is the ablation that does not) and the heading controller (34)/(35), with ``k0`` taken
     from here instead of :attr:`Gains.k0`.  ``D = 1 + k0 sgn(s_theta) g2`` with ``|g2| <=
     sqrt(2)`` (``g = R(a) (sat rho_e, sat phi_e)``, the switches bounded by 1), so
     ``k0 < 1/sqrt(2)`` keeps ``D >= 1 - sqrt(2) k0 > 0`` in every state and both modes
@@ -495,6 +499,13 @@ class Repaired:
     smooth_width : float or None
         A finite number ``> 0`` (default 0.05): the width ``w`` of the smoothed
         ``h(s_theta)``; ``None``: the surfaces' ``|s_theta|``.
+    reading : {"exact", "kinematic"}
+        ``"exact"`` (default, the repaired law): the 2x2 system in ``u`` is solved.
+        ``"kinematic"``: an ablation, not a controller with a proof; the law drops the
+        ``omega_dot_e`` term of ``d/dt |s_theta|`` as ``Options(derivative="kinematic")``
+        does for the paper's law, so ``ds/dt = u + b`` with ``A`` left out and the
+        residual ``(A - I) u`` not cancelled.  At ``k0 = 0`` the two readings are the
+        same law (``A = I``).  ``Options.derivative`` is ignored either way.
 
     Examples
     --------
@@ -506,6 +517,10 @@ class Repaired:
     polarsmc.ParameterError: repaired k0 must be >= 0 and < 1/sqrt(2) = 0.70711 (D = 1 + k0 sgn(s_theta) g2 >= 1 - sqrt(2) k0 > 0), got 0.75
     >>> Repaired().w_theta, Repaired(smooth_width=None).w_theta
     (0.05, 0.0)
+    >>> Repaired(reading="backward")
+    Traceback (most recent call last):
+    ...
+    polarsmc.ParameterError: repaired reading must be one of ('exact', 'kinematic'), got 'backward'
     """
 
     k0: float = field(default=0.5, metadata=_about(
@@ -513,8 +528,12 @@ class Repaired:
     smooth_width: float | None = field(default=0.05, metadata=_about(
         'w_θ of the smoothed |s_θ| (None: |s_θ|)', 'rad/s', _P.OURS_ONLY,
         'repaired law (chapter 13)'))
+    reading: str = field(default="exact", metadata=_about(
+        'reading of d|s_θ|/dt (kinematic: an ablation)', '—', _P.OURS_ONLY,
+        'repaired law (chapter 13)'))
 
     def __post_init__(self):
+        check_choice("repaired reading", self.reading, REPAIRED_READINGS)
         k0 = check_finite("repaired k0", self.k0)
         if not 0.0 <= k0 < REPAIRED_K0_MAX:
             raise ParameterError(

@@ -66,7 +66,8 @@ class ControllerSpec:
     applies_to : callable, optional
         ``applies_to(case) -> bool``; default every case.
     exact : bool
-        It solves the position law exactly, whatever ``Options.derivative`` says.
+        It ignores ``Options.derivative`` and solves the position law exactly, unless
+        its record's ``reading`` says otherwise (:meth:`derivative`).
     check : callable, optional
         ``check(record, gains)`` raises :class:`~polarsmc.ParameterError` on gains the
         controller cannot use.
@@ -91,6 +92,14 @@ class ControllerSpec:
     def record(self, options):
         """Its own gains record in ``options`` (``None`` if it has none)."""
         return None if self.option is None else getattr(options, self.option)
+
+    def derivative(self, options) -> str:
+        """The reading of ``d/dt |s_theta|`` the compiled laws use: ``Options.derivative``,
+        or for a controller that solves exactly (``exact``) its record's ``reading``
+        (``"exact"`` unless the record says otherwise, :attr:`Repaired.reading`)."""
+        if not self.exact:
+            return options.derivative
+        return getattr(self.record(options), "reading", "exact")
 
     def law_gains(self, lg, options):
         """The compiled laws' gains ``lg`` (:class:`~polarsmc.sim.layout.LawGains`) as

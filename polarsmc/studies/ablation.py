@@ -113,14 +113,19 @@ def k0_sweep(k0s, systems: dict, *, n: int = 8, point_k0s=(0.0, Repaired().k0),
     return pd.DataFrame(rows).T.rename_axis("k0"), maps
 
 
-def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0, **options):
+def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0,
+                     kinematic=(), **options):
     """The repaired law's point map for each ``k0``, with the runs not settled at the
     map's horizon re-run ``factor`` times as long.
 
     Parameters
     ----------
     k0s : iterable of float
-        The values of ``Repaired.k0``.
+        The values of ``Repaired.k0``, read exactly (the repaired law).
+    kinematic : iterable of float
+        Values of ``k0`` also run with ``Repaired(reading="kinematic")``, the ablation
+        that keeps the repaired gains but drops the exact solve; their rows are labelled
+        ``"<k0>, kinematic"``.
     n : int
         Grid points per side (4 headings).
     factor : float
@@ -132,7 +137,8 @@ def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0, **options):
     Returns
     -------
     DataFrame
-        Indexed by ``k0`` (as text, two decimals): ``converged at <T> s`` and
+        Indexed by ``k0`` (as text, two decimals, ``", kinematic"`` added for the
+        kinematic reading): ``converged at <T> s`` and
         ``converged by <factor T> s`` (shares of the map's runs), and the counts of
         ``diverged``, ``singular``, ``stalled`` and of runs still ``not settled`` at the
         longer horizon.
@@ -148,14 +154,17 @@ def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0, **options):
     spec = MAPS["point"]
     late_t = f"{factor * spec.duration:g}"
     rows = {}
-    for k0 in k0s:
-        opt = Options(controller="repaired", repaired=Repaired(k0=k0), **options)
+    runs = [(f"{k0:.2f}", Repaired(k0=k0)) for k0 in k0s]
+    runs += [(f"{k0:.2f}, kinematic", Repaired(k0=k0, reading="kinematic"))
+             for k0 in kinematic]
+    for key, record in runs:
+        opt = Options(controller="repaired", repaired=record, **options)
         table = region_map("point", n=n, options=opt)
         verdict = map_verdict(table)
         ns = int((table["kind"] == "not settled").sum())
         cv = list(longer_horizon(table, "point", opt, n=n, factor=factor).values())[1] \
             if ns else 0
-        rows[f"{k0:.2f}"] = {f"converged at {spec.duration:g} s": verdict["converged"],
+        rows[key] = {f"converged at {spec.duration:g} s": verdict["converged"],
                              f"converged by {late_t} s": verdict["converged"] + cv / len(table),
                              **{k: verdict[k] for k in _FAILURES},
                              f"not settled at {late_t} s": ns - cv}
