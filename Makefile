@@ -85,7 +85,7 @@ pdf: venv
 # in a new process; it costs the book's cheap cells once more and 2 % of its maps.
 XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
-	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST)
+	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST) --durations=25
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

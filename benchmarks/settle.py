@@ -1,9 +1,11 @@
-"""Early exit of settled runs (`make bench`): the 50 x 50 x 8 continuous-time line map
-(2 x 10^4 runs) from `polarsmc sweep` as a whole process, with `--settle` and to the full
-horizon, side by side; figures printed and written to benchmarks/settle.json.
+"""The 50 x 50 x 8 continuous-time line map (2 x 10^4 runs) from `polarsmc sweep` as a
+whole process (`make bench`), four ways side by side: to the full horizon with the default
+steps (up to 0.01 s), with early exit of settled runs (`--settle`), with steps up to the
+headline maps' 0.05 s (`--max-step`, ``polarsmc.studies.regions.HEADLINE_MAX_STEP``), and
+with both; figures printed and written to benchmarks/settle.json.
 
-The refinement check: every run's verdict (the map's ``kind``) with early exit must equal
-its verdict to the horizon.  Target (issue 21): the map with early exit in <= 10 s.
+The refinement check: every run's verdict (the map's ``kind``) in each fast configuration
+must equal its verdict in the default one.  Target (issue 21): a fast map in <= 10 s.
 Wall time is shared with whatever else runs on the machine, so each process's CPU time
 (user + system, both cores) is printed too.
 """
@@ -41,38 +43,43 @@ def _sweep(out: Path, extra: list[str]) -> tuple[float, float]:
 
 
 def main() -> int:
+    from polarsmc.studies.regions import HEADLINE_MAX_STEP
+
+    step = ["--max-step", str(HEADLINE_MAX_STEP)]
+    settle = ["--settle", str(SETTLE)]
+    configs = {"full_horizon": [], "settle": settle, "max_step": step,
+               "max_step_settle": step + settle}
+    figures = {"settle_s": SETTLE, "max_step_s": HEADLINE_MAX_STEP, "target_s": TARGET_S}
+    tables = {}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         warm = [sys.executable, "-m", "polarsmc", "sweep", "--map", "line", "--grid", "2",
-                "--no-progress", "--settle", str(SETTLE), "--out", str(tmp / "w.csv")]
+                "--no-progress", *settle, *step, "--out", str(tmp / "w.csv")]
         subprocess.run(warm, check=True, capture_output=True)   # compile and cache first
-        wall_e, cpu_e = _sweep(tmp / "early.parquet", ["--settle", str(SETTLE)])
-        wall_f, cpu_f = _sweep(tmp / "full.parquet", [])
-        early = pd.read_parquet(tmp / "early.parquet")
-        full = pd.read_parquet(tmp / "full.parquet")
-    differ = int((early["kind"] != full["kind"]).sum())
-    figures = {
-        "runs": len(full),
-        "settle_s": SETTLE,
-        "map_settle_process_s": round(wall_e, 2),
-        "map_settle_process_cpu_s": round(cpu_e, 2),
-        "map_full_horizon_process_s": round(wall_f, 2),
-        "map_full_horizon_process_cpu_s": round(cpu_f, 2),
-        "solver_steps_settle": int(early["solver_steps"].sum()),
-        "solver_steps_full_horizon": int(full["solver_steps"].sum()),
-        "converged_settle": float((early["kind"] == "converged").mean()),
-        "converged_full_horizon": float((full["kind"] == "converged").mean()),
-        "verdicts_differing": differ,
-        "target_s": TARGET_S,
-    }
+        for name, extra in configs.items():
+            wall, cpu = _sweep(tmp / f"{name}.parquet", extra)
+            tables[name] = t = pd.read_parquet(tmp / f"{name}.parquet")
+            figures[f"{name}_process_s"] = round(wall, 2)
+            figures[f"{name}_process_cpu_s"] = round(cpu, 2)
+            figures[f"{name}_solver_steps"] = int(t["solver_steps"].sum())
+            figures[f"{name}_converged"] = float((t["kind"] == "converged").mean())
+    full = tables["full_horizon"]
+    figures["runs"] = len(full)
+    differ = {name: int((t["kind"] != full["kind"]).sum()) for name, t in tables.items()
+              if name != "full_horizon"}
+    for name, n in differ.items():
+        figures[f"{name}_verdicts_differing"] = n
     for k, v in figures.items():
         print(f"{k:40s} {v}")
-    figures["verdicts_identical"] = differ == 0
-    figures["target_met"] = bool(differ == 0 and wall_e <= TARGET_S)
+    fast = [n for n in differ if differ[n] == 0
+            and figures[f"{n}_process_s"] <= TARGET_S]
+    figures["verdicts_identical"] = not any(differ.values())
+    figures["target_met_by"] = fast
+    figures["target_met"] = bool(fast)
     OUT.write_text(json.dumps(figures, indent=2) + "\n")
     print(f"{'verdicts_identical':40s} {figures['verdicts_identical']}\n"
-          f"{'target_met':40s} {figures['target_met']}\nwritten to {OUT}")
-    return 0 if differ == 0 else 1
+          f"{'target_met_by':40s} {fast or 'none'}\nwritten to {OUT}")
+    return 0 if figures["verdicts_identical"] else 1
 
 
 if __name__ == "__main__":

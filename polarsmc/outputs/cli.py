@@ -221,6 +221,7 @@ def _options(args) -> Options:
         return Options(dt=args.dt, derivative=args.derivative, system=args.system,
                        rtol=args.rtol, atol=args.rtol * 1e-3, controller=args.controller,
                        early_exit=getattr(args, "early_exit", None),
+                       max_step=getattr(args, "max_step", Options().max_step),
                        repaired=Repaired(k0=args.repaired_k0,
                                          smooth_width=args.repaired_smooth_width))
     except ParameterError as exc:
@@ -281,6 +282,10 @@ def _parser() -> _Parser:
     sw.add_argument("--dt", type=_number, default=o.dt, help="control period (s)")
     sw.add_argument("--rtol", type=_number, default=o.rtol,
                     help=f"continuous system ({o.rtol:g})")
+    sw.add_argument("--max-step", type=_number, default=o.max_step,
+                    help=f"continuous system: the largest step (s; {o.max_step:g}); a map "
+                         "records nothing, so only this and the error control bound "
+                         "its steps (the book's headline maps take 0.05)")
     sw.add_argument("--early-exit", type=_number, default=o.early_exit,
                     help="stop a run once its errors are within tolerance this long (s); "
                          "off by default")

@@ -32,7 +32,7 @@ from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
 from .store import stored
 
-__all__ = ["MapSpec", "MAPS", "HEADLINE", "UNDETERMINED", "FAILURES", "map_spec",
+__all__ = ["MapSpec", "MAPS", "HEADLINE", "HEADLINE_MAX_STEP", "UNDETERMINED", "FAILURES", "map_spec",
            "map_headings", "map_cases", "region_map", "headline_map", "map_verdict"]
 
 #: The kinds of run whose outcome says nothing about the law (the integrator stalled).
@@ -181,7 +181,7 @@ def map_cases(name, n: int = 50, headings: int = 4):
     return spec, cases, pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
 
 
-def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
+def _initial_determinant(case: Case, gains: Gains, options: Options, lg=None) -> float:
     """``D`` at t = 0 (robot at rest): the sign the chapter tests as a predictor."""
     ref = case.reference
     v_r, w_r = ref.v[0], ref.omega[0]
@@ -189,9 +189,11 @@ def _initial_determinant(case: Case, gains: Gains, options: Options) -> float:
     rho_e, phi_e, theta_e = tracking_errors(case.robot.rho, case.robot.phi, case.robot.theta,
                                             ref.start.rho, ref.start.phi, ref.start.theta)
     s_theta = sliding_variable(theta_e, case.velocity[1] - w_r, gains.k3)   # (14)
+    # the codes as ints: numba types an enum member slowly (about 50 us a call)
     g2 = g_of_errors(case.robot.phi - case.robot.theta, rho_e, phi_e,
-                     Signum.from_name(options.signum), options.boundary_layer, mode)[1]
-    lg = law_gains(gains, options)
+                     int(Signum.from_name(options.signum)), options.boundary_layer,
+                     int(mode))[1]
+    lg = law_gains(gains, options) if lg is None else lg
     return determinant(lg.k0, s_theta, g2, lg.w_theta)
 
 
@@ -275,7 +277,8 @@ def region_map(name, *, n: int = 50, headings: int = 4, options: Options | None 
     table["alpha0"] = wrap_angle(np.array([c.robot.phi - c.robot.theta for c in cases]))
     table["theta_e0"] = [tracking_errors(0.0, 0.0, c.robot.theta, 0.0, 0.0,
                                          spec.reference.start.theta)[2] for c in cases]
-    table["D0"] = [_initial_determinant(c, gains, options) for c in cases]
+    lg = law_gains(gains, options)
+    table["D0"] = [_initial_determinant(c, gains, options, lg) for c in cases]
     ok = tolerance.met(table)
     table["kind"] = np.where(ok, "converged",
                              np.where(table["status"] == "ok", "not settled", table["status"]))
@@ -284,6 +287,15 @@ def region_map(name, *, n: int = 50, headings: int = 4, options: Options | None 
 
 #: The grid of every law's headline maps: 50 x 50 positions, 8 headings (2 x 10^4 runs).
 HEADLINE = {"n": 50, "headings": 8}
+
+#: The largest step of the headline maps in continuous time (s).  A map records nothing,
+#: so its steps are bounded only by ``Options.max_step`` (0.01 s, the record interval of
+#: a recorded run) and the error control; at 0.05 s the line map takes half the steps
+#: with no verdict changed (``benchmarks/settle.py``), and the refinement check of the
+#: region chapter re-runs its cells with steps up to 0.01 s and tolerances 100 times
+#: tighter.  The tallies of a map's run (peaks, integrals, settling time) are taken at
+#: its accepted steps, so their resolution is the step, at most this.
+HEADLINE_MAX_STEP = 0.05
 
 
 def headline_map(name: str, controller: str = "chwa", system: str = "continuous", *,
@@ -304,7 +316,8 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
     options : Options, optional
         The law's other options (e.g. ``derivative="exact"`` or a
         :class:`~polarsmc.sim.params.Repaired` of an ablation); its ``system`` and
-        ``controller`` are replaced by the arguments above.
+        ``controller`` are replaced by the arguments above, and in continuous time its
+        ``max_step`` by :data:`HEADLINE_MAX_STEP`.
     **kwargs
         Passed to :func:`region_map` (not ``n`` or ``headings``).
 
@@ -314,7 +327,8 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
         :func:`region_map`'s table, on :data:`HEADLINE`'s grid.
     """
     base = Options() if options is None else options
-    options = replace(base, system=system, controller=controller)
+    step = {"max_step": HEADLINE_MAX_STEP} if system == "continuous" else {}
+    options = replace(base, system=system, controller=controller, **step)
     return region_map(name, options=options, **HEADLINE, **kwargs)
 
 
