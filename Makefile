@@ -31,7 +31,9 @@ $(STAMP): environment.lock pyproject.toml
 # outputs.  `prepare` drops the cached run of each notebook whose key differs from the
 # one the cache holds (all of them when the package changed; none when only prose did),
 # then the outdated notebooks run two at a time (one per core) and the build reads the
-# cache.  So `make test` after `make book` executes nothing again for the book.  (git's
+# cache.  Before they run, polarsmc.sim.warm compiles the two simulation loops, one per
+# core (on a cold cache the first two notebooks would otherwise both compile both, about
+# 35 s each).  So `make test` after `make book` executes nothing again for the book.  (git's
 # index is a prerequisite: after a commit, 18_environment, which prints the commit and
 # the tree's state, is executed again, alone.)
 NOTEBOOKS := $(wildcard $(addsuffix .ipynb,$(shell sed -n -e 's|^root: *||p' -e 's|^ *- file: *||p' _toc.yml)))
@@ -50,6 +52,7 @@ $(BOOK): $(STAMP) $(BOOK_SRC)
 	rm -f $(BOOK)
 	$(BIN)/python book/_ext/downloads.py prepare $(CACHE) $(NOTEBOOKS)
 	$(BIN)/python -m polarsmc.studies.store prune
+	$(BIN)/python -m polarsmc.sim.warm
 	printf 'y\n' | $(BIN)/jcache notebook -p $(CACHE) add $(NOTEBOOKS) >/dev/null
 	$(BIN)/jcache project -p $(CACHE) execute --executor local-parallel --timeout 600
 	$(BIN)/python -m polarsmc.studies.store records _build/results/records.md
