@@ -109,6 +109,37 @@ def test_headline_map_sets_the_system_and_controller_over_other_options(monkeypa
     R.headline_map("line", "repaired", "sampled", options=Options(derivative="exact"))
     assert seen["options"] == Options(controller="repaired", derivative="exact")
     assert (seen["n"], seen["headings"], seen["name"]) == (50, 8, "line")
+    assert "settle" not in seen                        # the sampled system runs it all
+    seen.clear()
+    R.headline_map("line", "chwa")
+    assert seen["options"] == Options(system="continuous", max_step=R.HEADLINE_MAX_STEP)
+    assert seen["settle"] == R.HEADLINE_SETTLE
+    seen.clear()
+    R.headline_map("line", "chwa", settle=None)        # to the horizon, if asked
+    assert seen["settle"] is None
+
+
+def test_the_headline_settle_is_the_sweeps():
+    from polarsmc.outputs.cli import SETTLE
+    from polarsmc.studies.regions import HEADLINE_SETTLE
+
+    assert HEADLINE_SETTLE == SETTLE
+
+
+def test_a_headline_map_keeps_every_verdict_of_runs_to_the_horizon():
+    """The two speed-ups of the headline maps (steps up to HEADLINE_MAX_STEP, early exit
+    of settled runs) against the default steps and the full horizon, on a small grid of
+    each reference where runs converge and fail; also the foil: the early exit stopped
+    runs (else it saved nothing and the check proves nothing)."""
+    import polarsmc.studies.regions as R
+
+    for name in ("line", "circle", "point"):
+        fast = region_map(name, n=6, headings=4, settle=R.HEADLINE_SETTLE,
+                          options=Options(system="continuous",
+                                          max_step=R.HEADLINE_MAX_STEP))
+        full = region_map(name, n=6, headings=4, options=Options(system="continuous"))
+        assert (fast["kind"] == full["kind"]).all(), name
+        assert (fast["t_end"] < full["t_end"]).any(), name
 
 
 def test_region_map_kinds_and_verdict():

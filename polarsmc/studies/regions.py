@@ -32,7 +32,8 @@ from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
 from .store import stored
 
-__all__ = ["MapSpec", "MAPS", "HEADLINE", "HEADLINE_MAX_STEP", "UNDETERMINED", "FAILURES", "map_spec",
+__all__ = ["MapSpec", "MAPS", "HEADLINE", "HEADLINE_MAX_STEP", "HEADLINE_SETTLE",
+           "UNDETERMINED", "FAILURES", "map_spec",
            "map_headings", "map_cases", "region_map", "headline_map", "map_verdict"]
 
 #: The kinds of run whose outcome says nothing about the law (the integrator stalled).
@@ -297,6 +298,15 @@ HEADLINE = {"n": 50, "headings": 8}
 #: its accepted steps, so their resolution is the step, at most this.
 HEADLINE_MAX_STEP = 0.05
 
+#: The dwell (s) after which a headline map's run in continuous time stops once it is
+#: settled for good (``simulate(settle=...)``; the same 0.5 s as ``sweep --settle``,
+#: ``polarsmc.outputs.cli.SETTLE``).  Only the verdict is kept of the time after: the
+#: map's final-error columns are those at the stop, ``t_end``.  On 2,048-run maps of the
+#: line, the point and the circle for the paper's, the repaired and the velocity laws it
+#: saves 17-55 % of the steps with no verdict changed (measured), and the refinement
+#: check re-runs headline cells to the full horizon.
+HEADLINE_SETTLE = 0.5
+
 
 def headline_map(name: str, controller: str = "chwa", system: str = "continuous", *,
                  options: Options | None = None, **kwargs):
@@ -319,7 +329,8 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
         ``controller`` are replaced by the arguments above, and in continuous time its
         ``max_step`` by :data:`HEADLINE_MAX_STEP`.
     **kwargs
-        Passed to :func:`region_map` (not ``n`` or ``headings``).
+        Passed to :func:`region_map` (not ``n`` or ``headings``); in continuous time
+        ``settle`` is :data:`HEADLINE_SETTLE` unless given.
 
     Returns
     -------
@@ -329,6 +340,8 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
     base = Options() if options is None else options
     step = {"max_step": HEADLINE_MAX_STEP} if system == "continuous" else {}
     options = replace(base, system=system, controller=controller, **step)
+    if system == "continuous":
+        kwargs.setdefault("settle", HEADLINE_SETTLE)
     return region_map(name, options=options, **HEADLINE, **kwargs)
 
 
