@@ -141,7 +141,10 @@ def test_non_finite_metrics_in_text_output(capsys, monkeypatch):
     _one_line_error(*_cli(args, capsys))
     import polarsmc.outputs.cli as cli
 
+    import polarsmc.sim.arguments as arguments
+
     monkeypatch.setattr(cli, "_within_bound", lambda cases, options: None)
+    monkeypatch.setattr(arguments, "within_bound", lambda cases, options: None)
     code, out, err = _cli(args, capsys)
     assert code == 0, err
     assert "status=diverged" in out and "nan" in out

@@ -292,3 +292,21 @@ def test_summary_reports_peak_speeds_of_the_run(six):
         assert row["peak_v"] == pytest.approx(np.nanmax(np.abs(six["v"][i])), rel=0.05)
         assert row["peak_omega"] >= np.nanmax(np.abs(six["omega"][i])) - 1e-12
     assert max(r["peak_v"] for r in rows) > 100.0          # the transients are violent
+
+
+def test_a_start_beyond_the_divergence_bound_is_refused_not_called_diverged():
+    """A robot started 2e6 m out was reported "diverged" at t = 0, having run nothing;
+    simulate now refuses it, naming the quantity and the bound, and the same start under
+    a bound beyond it is not refused (the foil)."""
+    from dataclasses import replace
+
+    from polarsmc import ParameterError, Posture
+
+    case = scenario(1)
+    with pytest.raises(ParameterError, match=r"robot rho = 2e\+06 .* divergence bound"):
+        simulate(replace(case, robot=Posture(2e6, 0.0, 0.0)), duration=0.1)
+    inside = simulate(replace(case, robot=Posture(2e6, 0.0, 0.0)), duration=0.01,
+                      options=Options(diverge_bound=1e12))
+    assert inside.summary()["t_end"].iloc[0] > 0.0         # it ran
+    near = simulate(replace(case, robot=Posture(100.0, 0.0, 0.0)), duration=0.01)
+    assert near.status == ["ok"]

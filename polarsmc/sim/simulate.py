@@ -129,6 +129,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     if not isinstance(limits, arguments.Limits):
         raise ParameterError("limits must be a Limits")
     arguments.within_limits(limits, n, n_steps, n_rec, block)
+    arguments.within_bound(cases, options)     # else "diverged" at t = 0, having run nothing
 
     state = initial_state(cases, options)
     seg_t, seg_v, seg_w, n_seg = segments(cases)
