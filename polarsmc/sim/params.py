@@ -455,8 +455,9 @@ class Repaired:
 
     The repaired controller is Table I's: the surfaces (17)/(32), the laws (20)/(33) read
     exactly (the 2x2 system in ``u`` solved, ``derivative="exact"`` whatever
-    ``Options.derivative`` says; ``reading="kinematic"`` is the ablation that does not) and the heading controller (34)/(35), with ``k0`` taken
-    from here instead of :attr:`Gains.k0`.  ``D = 1 + k0 sgn(s_theta) g2`` with ``|g2| <=
+    ``Options.derivative`` says; ``reading="kinematic"`` is the ablation that does not)
+    and the heading controller (34)/(35), with ``k0`` taken from here instead of
+    :attr:`Gains.k0`.  ``D = 1 + k0 sgn(s_theta) g2`` with ``|g2| <=
     sqrt(2)`` (``g = R(a) (sat rho_e, sat phi_e)``, the switches bounded by 1), so
     ``k0 < 1/sqrt(2)`` keeps ``D >= 1 - sqrt(2) k0 > 0`` in every state and both modes
     (the N-surface (32) negates ``g2``, which leaves the bound unchanged).  The price: the

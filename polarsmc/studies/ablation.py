@@ -165,7 +165,7 @@ def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0,
         cv = list(longer_horizon(table, "point", opt, n=n, factor=factor).values())[1] \
             if ns else 0
         rows[key] = {f"converged at {spec.duration:g} s": verdict["converged"],
-                             f"converged by {late_t} s": verdict["converged"] + cv / len(table),
-                             **{k: verdict[k] for k in _FAILURES},
-                             f"not settled at {late_t} s": ns - cv}
+                     f"converged by {late_t} s": verdict["converged"] + cv / len(table),
+                     **{k: verdict[k] for k in _FAILURES},
+                     f"not settled at {late_t} s": ns - cv}
     return pd.DataFrame(rows).T.rename_axis("k0")
