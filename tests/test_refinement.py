@@ -63,9 +63,10 @@ def test_a_longer_horizon_counts_the_late_convergers(line):
 
 
 def test_a_map_sweep_gives_each_variants_verdict(line):
-    v = map_sweep("line", {"1 ms": Options(), "tight bound": Options(diverge_bound=1.0)},
+    v = map_sweep("line", {"1 ms": Options(), "tight bound": Options(diverge_bound=100.0)},
                   n=2)
     assert list(v.index) == ["1 ms", "tight bound"]
     assert v.loc["1 ms", "converged"] == map_verdict(line)["converged"]
-    # the variant is used: with inputs beyond 1 counted as divergence, runs diverge
+    # the variant is used: with inputs beyond 100 counted as divergence, runs diverge
+    # (a bound below the starts themselves is refused: simulate checks it first)
     assert v.loc["tight bound", "diverged"] > v.loc["1 ms", "diverged"]

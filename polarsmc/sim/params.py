@@ -727,7 +727,8 @@ class Options:
         stops with status ``"singular"``.
     diverge_bound : float
         A run whose state or input leaves this bound (or becomes non-finite) stops with
-        status ``"diverged"``.
+        status ``"diverged"``; a case that starts beyond it is refused by
+        :func:`~polarsmc.sim.simulate.simulate` (:func:`~polarsmc.sim.arguments.within_bound`).
     settle_distance, settle_heading : float
         Tolerances for the settling times of the summary (m, rad).
     controller : {"chwa", "kanayama", "dixon", "aicardi", "repaired", "velocity"}
