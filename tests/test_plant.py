@@ -95,9 +95,30 @@ def test_dopri5_step_order_and_error_estimate():
     errs, ests = [], []
     for h in (0.4, 0.2, 0.1):
         y, y_new = np.array([1.0]), np.empty(1)
-        est = step(y, h, np.array([1.0]), np.empty((7, 1)), np.empty(1), y_new, 1.0, 0.0)
+        est = step(y, h, np.array([1.0]), np.empty((7, 1)), np.empty(1), y_new, 1.0, 0.0,
+                   False)
         errs.append(abs(y_new[0] - np.exp(h)))
         ests.append(est)
     assert np.all(np.abs(np.log2(np.array(errs[:-1]) / errs[1:]) - 6) < 0.4), errs
     assert np.all(np.abs(np.log2(np.array(ests[:-1]) / ests[1:]) - 5) < 0.4), ests
     assert ests[-1] > errs[-1]
+
+
+def test_a_retry_takes_the_first_stage_from_the_last_trial_bit_for_bit():
+    """``first_known``: a smaller retry from the same ``y`` gives the bits a fresh step
+    gives; the foil, a wrong ``k[0]``, changes them, so ``k[0]`` is what is used."""
+    from polarsmc.sim.plant import DOPRI5, embedded_rk
+
+    step = embedded_rk(_exp_rhs, DOPRI5)
+    args, y = np.array([1.3]), np.array([0.7])
+
+    def trial(h, k, first_known):
+        y_new = np.empty(1)
+        err = step(y, h, args, k, np.empty(1), y_new, 1e-9, 1e-6, first_known)
+        return y_new[0], err
+
+    k = np.empty((7, 1))
+    trial(0.4, k, False)                          # the rejected trial leaves k[0]
+    assert trial(0.1, k, True) == trial(0.1, np.empty((7, 1)), False)
+    k[0, 0] = 99.0
+    assert trial(0.1, k, True) != trial(0.1, np.empty((7, 1)), False)

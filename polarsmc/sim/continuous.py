@@ -253,7 +253,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
             y[5], y[6] = st.xc1, st.xc2
         args = (law_gains, opt, mode, held, (st.x_r, st.y_r, st.theta_r, v_r, omega_r),
                 st.phi, st.phi_r, f1, f2, t, st.pc1)
-        err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
+        err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol, False)
         tally[i].steps += 1
         while not err <= 1.0 or tally[i].steps > budget:
             if tally[i].steps > budget:
@@ -265,7 +265,9 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
                 return
             shrink = 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** -0.2)
             h = max(h * shrink, H_MIN)
-            err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol)
+            # a retry from the same y: the first stage is the last trial's (the same bits)
+            err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol,
+                                     True)
             tally[i].steps += 1
         crawl = crawl + 1 if h < H_CRAWL else 0
         if crawl > CRAWL_STEPS:

@@ -174,18 +174,22 @@ def embedded_rk(fun, tableau: EmbeddedTableau):
     Returns
     -------
     numba dispatcher
-        ``step(y, h, args, k, y_stage, y_new, atol, rtol) -> err``: writes the trial
-        solution into ``y_new`` (``y`` is left as it was) and returns the RMS norm of the
-        error estimate scaled by ``atol + rtol max(|y|, |y_new|)``; the step is acceptable
-        when ``err <= 1``.
+        ``step(y, h, args, k, y_stage, y_new, atol, rtol, first_known) -> err``: writes
+        the trial solution into ``y_new`` (``y`` is left as it was) and returns the RMS
+        norm of the error estimate scaled by ``atol + rtol max(|y|, |y_new|)``; the step
+        is acceptable when ``err <= 1``.  The first stage is ``fun`` at the step's start
+        (``c[0] = 0``), which does not depend on ``h``: ``first_known=True`` takes it
+        from ``k[0]`` as the last trial from the same ``y`` and ``args`` left it, so a
+        retry with a smaller ``h`` gives the same bits and costs one evaluation less.
     """
     a, c, b, e, _ = tableau
     n_stages = len(c)
 
     @njit(cache=True)
-    def step(y, h, args, k, y_stage, y_new, atol, rtol):
+    def step(y, h, args, k, y_stage, y_new, atol, rtol, first_known):
         n = y.shape[0]
-        fun(c[0] * h, y, args, k, 0)
+        if not first_known:
+            fun(c[0] * h, y, args, k, 0)
         for i in range(1, n_stages):
             row = a[i]
             for m in range(n):
