@@ -20,8 +20,8 @@ import threading
 from pathlib import Path
 
 from ..base.enums import System
-from ..sim.params import (CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, SYSTEMS, Disturbance,
-                          Gains, Options, ParameterError, Repaired)
+from ..sim.params import (CONTROLLERS, DERIVATIVES, DISTURBANCE_KINDS, SETTLE, SYSTEMS,
+                          Disturbance, Gains, Options, ParameterError, Repaired)
 
 __all__ = ["main"]
 
@@ -642,10 +642,6 @@ def _process_pool(workers: int):
 #: Most worker processes ``sweep --workers`` starts, whatever the machine (a process per
 #: core is what numba's compiled loop can use; more only share the cores).
 MAX_WORKERS = 61
-#: The dwell (s) of ``sweep --settle`` that the refinement check (benchmarks/settle.py on
-#: the 50 x 50 x 8 line map, tests/test_continuous.py on small maps) finds leaves every
-#: verdict as it is for runs to the horizon.
-SETTLE = 0.5
 
 #: Memory one run of a sweep holds while the map's cases and summary rows are built and
 #: tabulated (bytes): its Case and grid row measured 8.5 kB (tracemalloc, map_cases), and

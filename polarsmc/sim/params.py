@@ -34,7 +34,7 @@ from ..base.enums import Provenance as _P
 from ..base.enums import about as _about
 
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
-           "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "REPAIRED_READINGS",
+           "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "REPAIRED_READINGS", "SETTLE",
            "amplified_bounds", "Actuators",
            "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS",
            "DISTURBANCE_KINDS", "parameter_table",
@@ -686,6 +686,12 @@ MAX_SUBSTEPS = 1000
 
 #: The range of :attr:`Options.rtol` in which a relative tolerance means something.
 RTOL_RANGE = (1e-13, 1e-2)
+
+#: The dwell (s) of ``simulate(settle=...)`` that the refinement checks
+#: (benchmarks/settle.py on the 50 x 50 x 8 line map, tests/test_continuous.py and
+#: tests/test_regions.py on small maps) find leaves every verdict as it is for runs to
+#: the horizon: ``sweep --settle``'s suggestion and the headline maps' dwell.
+SETTLE = 0.5
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ from ..base.enums import Mode, Signum
 from .experiments import CONVERGED, Tolerance, parallel_summary
 from ..model.kinematics import cartesian_to_polar, wrap_angle
 from ..sim.packing import law_gains
-from ..sim.params import Actuators, Disturbance, Gains, Options
+from ..sim.params import SETTLE, Actuators, Disturbance, Gains, Options
 from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
@@ -182,8 +182,9 @@ def map_cases(name, n: int = 50, headings: int = 4):
     return spec, cases, pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
 
 
-def _initial_determinant(case: Case, gains: Gains, options: Options, lg=None) -> float:
-    """``D`` at t = 0 (robot at rest): the sign the chapter tests as a predictor."""
+def _initial_determinant(case: Case, gains: Gains, options: Options, lg) -> float:
+    """``D`` at t = 0 (robot at rest): the sign the chapter tests as a predictor; ``lg``
+    is ``law_gains(gains, options)``, the same for every case of a map."""
     ref = case.reference
     v_r, w_r = ref.v[0], ref.omega[0]
     mode = Mode.REVERSE if v_r < 0 else Mode.POSITION
@@ -194,7 +195,6 @@ def _initial_determinant(case: Case, gains: Gains, options: Options, lg=None) ->
     g2 = g_of_errors(case.robot.phi - case.robot.theta, rho_e, phi_e,
                      int(Signum.from_name(options.signum)), options.boundary_layer,
                      int(mode))[1]
-    lg = law_gains(gains, options) if lg is None else lg
     return determinant(lg.k0, s_theta, g2, lg.w_theta)
 
 
@@ -299,13 +299,13 @@ HEADLINE = {"n": 50, "headings": 8}
 HEADLINE_MAX_STEP = 0.05
 
 #: The dwell (s) after which a headline map's run in continuous time stops once it is
-#: settled for good (``simulate(settle=...)``; the same 0.5 s as ``sweep --settle``,
-#: ``polarsmc.outputs.cli.SETTLE``).  Only the verdict is kept of the time after: the
+#: settled for good (``simulate(settle=...)``; :data:`polarsmc.sim.params.SETTLE`, as
+#: for ``sweep --settle``).  Only the verdict is kept of the time after: the
 #: map's final-error columns are those at the stop, ``t_end``.  On 2,048-run maps of the
 #: line, the point and the circle for the paper's, the repaired and the velocity laws it
 #: saves 17-55 % of the steps with no verdict changed (measured), and the refinement
 #: check re-runs headline cells to the full horizon.
-HEADLINE_SETTLE = 0.5
+HEADLINE_SETTLE = SETTLE
 
 
 def headline_map(name: str, controller: str = "chwa", system: str = "continuous", *,
@@ -338,9 +338,9 @@ def headline_map(name: str, controller: str = "chwa", system: str = "continuous"
         :func:`region_map`'s table, on :data:`HEADLINE`'s grid.
     """
     base = Options() if options is None else options
-    step = {"max_step": HEADLINE_MAX_STEP} if system == "continuous" else {}
-    options = replace(base, system=system, controller=controller, **step)
+    options = replace(base, system=system, controller=controller)
     if system == "continuous":
+        options = replace(options, max_step=HEADLINE_MAX_STEP)
         kwargs.setdefault("settle", HEADLINE_SETTLE)
     return region_map(name, options=options, **HEADLINE, **kwargs)
 
