@@ -193,3 +193,30 @@ def test_a_run_stopped_by_settle_says_so_in_its_message():
                  disturbance=Disturbance(kind="none"), settle=0.5)
     assert r.status == ["ok"] and r.t_end[0] < r.duration      # it did stop early
     assert r.message[0].startswith("stopped at t = ") and "settle = 0.5 s" in r.message[0]
+
+
+def test_a_stall_is_called_as_it_was_with_ten_times_the_crawl():
+    """``Options.crawl_steps`` (200) against the 2,000 it was: the exact reading's small
+    circle map gives every run the same status and every run that does not stall the
+    same row, in fewer steps; one step of crawl (the foil) calls other runs stalled."""
+    from dataclasses import replace
+
+    from polarsmc.studies.regions import region_map
+
+    exact = Options(system="continuous", derivative="exact")
+    assert exact.crawl_steps == 200
+    now, was, foil = (region_map("circle", n=6, headings=4,
+                                 options=replace(exact, crawl_steps=c))
+                      for c in (200, 2000, 1))
+    stalled = now["status"] == "stalled"
+    assert stalled.sum() > 10                       # there are stalls to call
+    assert (now["status"] == was["status"]).all()
+    assert now[~stalled].equals(was[~stalled])
+    assert now["solver_steps"].sum() < 0.5 * was["solver_steps"].sum()
+    assert (foil["status"] != now["status"]).sum() > 10
+
+
+@pytest.mark.parametrize("bad", [0, 10**6 + 1, 2.5])
+def test_crawl_steps_is_a_whole_number_in_range(bad):
+    with pytest.raises(ParameterError, match="crawl_steps must be an integer"):
+        Options(crawl_steps=bad)

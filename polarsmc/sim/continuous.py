@@ -38,12 +38,11 @@ H_MIN = 1e-10
 #: step that collapses (the input growing without bound, as near D = 0) would otherwise
 #: crawl for hours.
 STEP_BUDGET = 100_000
-#: A run whose accepted steps stay below H_CRAWL for CRAWL_STEPS steps in a row is
-#: "stalled" too: the step has collapsed onto a discontinuity of the right-hand side
-#: (the exact reading switches with sgn(s_theta), a Filippov sliding motion) and would
-#: spend its whole budget there.
+#: A run whose accepted steps stay below H_CRAWL for ``Options.crawl_steps`` steps in a
+#: row is "stalled" too: the step has collapsed onto a discontinuity of the right-hand
+#: side (the exact reading switches with sgn(s_theta), a Filippov sliding motion) and
+#: would spend its whole budget there.
 H_CRAWL = 1e-5
-CRAWL_STEPS = 2_000
 #: A settled run stops early (``simulate(settle=...)``) only while the reference's path
 #: for the rest of the horizon keeps at least this far from the origin (m), where the
 #: polar coordinates are singular and a run that tracked well can fail.
@@ -270,7 +269,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
                                      True)
             tally[i].steps += 1
         crawl = crawl + 1 if h < H_CRAWL else 0
-        if crawl > CRAWL_STEPS:
+        if crawl > opt.crawl_steps:
             _stop(st, Status.STALLED, t)
             return
         _tally(tally[i], t, h, False, mode, distance, final[i], st.v, st.omega, u1, u2, opt)

@@ -75,6 +75,7 @@ class KernelOptions(NamedTuple):
     rtol: float             #: continuous system: tolerances and largest step
     atol: float
     max_step: float
+    crawl_steps: int        #: accepted steps below H_CRAWL in a row that stall a run
     f_period: float         #: the disturbance's sample period (s); 0 when f = 0
     worst: bool             #: the disturbance is Disturbance(kind="worst"), set in the loop
     f_bound: float          #: its bound f_m

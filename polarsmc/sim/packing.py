@@ -98,7 +98,7 @@ def kernel_options(options: Options | None = None, switching: Switching | None =
         enter_speed=sw.enter_speed, still_speed=sw.still_speed, brake=bool(sw.brake),
         n_surface=bool(sw.n_surface),
         system=int(System.from_name(o.system)), rtol=o.rtol, atol=o.atol,
-        max_step=o.max_step, f_period=f_period,
+        max_step=o.max_step, crawl_steps=o.crawl_steps, f_period=f_period,
         worst=d.kind == "worst", f_bound=d.bound,
         hold=0.0 if o.early_exit is None else o.early_exit,
         tau_m=tau_m, tau_i=tau_i, tau_f=tau_f, tau_b=tau_b, wheel_r=rb.r, limited=act.bounded, v_max=_or_inf(act.speed),

@@ -35,6 +35,7 @@ from ..base.enums import about as _about
 
 __all__ = ["ParameterError", "Gains", "Switching", "Disturbance", "Options", "Kanayama",
            "Dixon", "Aicardi", "Velocity", "Repaired", "REPAIRED_K0_MAX", "REPAIRED_READINGS", "SETTLE",
+           "CRAWL_STEPS",
            "amplified_bounds", "Actuators",
            "CONTROLLERS", "DERIVATIVES", "SIGNUMS", "ORIGIN_RULES", "SYSTEMS",
            "DISTURBANCE_KINDS", "parameter_table",
@@ -683,6 +684,14 @@ ORIGIN_RULES = Origin.names()
 SYSTEMS = System.names()
 
 MAX_SUBSTEPS = 1000
+#: ``Options.crawl_steps``' default: the accepted steps under 10 µs in a row after which
+#: a continuous run is "stalled".  It was 2,000; at 200 the book's exact-reading maps
+#: (four 16 x 16 x 8 maps, 4,649 stalls) give every run the same status, and every run
+#: that does not stall the same bits, in a sixth of the solver steps (measured; half the
+#: stalls begin within 1.3e-5 s of the start).  09's refinement check re-runs the exact
+#: reading with 2,000, and tests/test_continuous.py holds a small map to it.
+CRAWL_STEPS = 200
+MAX_CRAWL_STEPS = 10**6
 
 #: The range of :attr:`Options.rtol` in which a relative tolerance means something.
 RTOL_RANGE = (1e-13, 1e-2)
@@ -789,6 +798,10 @@ class Options:
     max_step : float
         Largest step of the continuous system (s); it also bounds how late a switch of
         the supervisor can be seen.
+    crawl_steps : int
+        A continuous run whose accepted steps stay below 10 µs for this many steps in a
+        row ends "stalled": its step has collapsed onto a discontinuity of the
+        right-hand side.  1 to ``MAX_CRAWL_STEPS``; the default :data:`CRAWL_STEPS`.
     early_exit : float or None
         If set, a run stops (status ``"ok"``) once its errors have stayed within
         ``settle_distance`` and ``settle_heading`` for this long (s): for sweeps that only
@@ -847,6 +860,9 @@ class Options:
         'absolute tolerance', 'SI', _P.OURS_ONLY, 'continuous system only'))
     max_step: float = field(default=0.01, metadata=_about(
         'largest step', 's', _P.OURS_ONLY, 'continuous system only'))
+    crawl_steps: int = field(default=CRAWL_STEPS, metadata=_about(
+        'steps under 10 µs that stall a run', '—', _P.OURS_ONLY,
+        'continuous system only'))
     early_exit: float | None = field(default=None, metadata=_about(
         'stop once settled this long', 's', _P.OURS_ONLY, 'for sweeps'))
 
@@ -865,6 +881,8 @@ class Options:
                                                    "settle_heading", "rtol", "atol",
                                                    "max_step")})
         object.__setattr__(self, "substeps", check_int("substeps", self.substeps, 1, MAX_SUBSTEPS))
+        object.__setattr__(self, "crawl_steps", check_int("crawl_steps", self.crawl_steps, 1,
+                                                          MAX_CRAWL_STEPS))
         raw = self.input_gain
         if isinstance(raw, np.ndarray):
             pair = raw.shape == (2,)
