@@ -19,6 +19,23 @@ def test_wrap_angle_range_and_congruence(a):
     assert abs(k - round(k)) < 1e-9
 
 
+EDGES = [0.0, -0.0, np.pi, -np.pi, 2 * np.pi, -2 * np.pi, np.nextafter(np.pi, 0.0),
+         np.nextafter(-np.pi, -4.0), 1e300, -1e300, 5e-324, np.inf, np.nan]
+
+
+@settings(max_examples=500)
+@given(st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.sampled_from(EDGES)))
+def test_wrap_angle_of_a_float_is_the_array_formula_bit_for_bit(a):
+    """A float takes a fast path that skips np.mod where it is the identity; an array
+    always takes np.mod.  The two must agree in every bit (a start 1e-16 off changes a
+    map's runs), the sign of a zero and NaN included."""
+    fast = wrap_angle(a)
+    formula = wrap_angle(np.array([a]))[0]
+    assert np.array_equal(np.array([fast]).view(np.uint64),
+                          np.array([formula]).view(np.uint64)) or \
+        (np.isnan(fast) and np.isnan(formula)), (a, fast, formula)
+
+
 @settings(max_examples=200)
 @given(radii, angles, angles, speeds, speeds)
 def test_M_and_N_map_polar_rates_to_velocities(rho, phi, theta, v, w):

@@ -51,6 +51,10 @@ def wrap_angle(a):
     >>> wrap_angle(np.array([0.0, 2 * np.pi, -0.5])).round(12).tolist()
     [0.0, 0.0, -0.5]
     """
+    if isinstance(a, float):
+        r = np.pi - a
+        if 0.0 <= r < 2.0 * np.pi:    # np.mod(r, 2 pi) is r here, exactly: no fmod call
+            return np.pi - r
     return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
 
 
