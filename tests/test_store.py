@@ -264,3 +264,43 @@ def test_the_command_line_never_uses_the_store(where, tmp_path, capsys):
                  "--no-progress", "--out", str(tmp_path / "m.csv")])
     assert code == 0, capsys.readouterr().err
     assert sorted(where.glob("region_map-*.pkl")) == entries   # nothing new written
+
+
+def test_verify_checks_a_stored_sensitivity_map_by_a_sample_of_its_points(where,
+                                                                          monkeypatch):
+    import hashlib
+    import pickle
+
+    from polarsmc.model.scenarios import scenario
+    from polarsmc.studies import sensitivity
+
+    args = dict(cases=[scenario(1, duration=1.0)], after=0.5, options=Options(dt=1e-2))
+    table = sensitivity.sensitivity_map(("k0", [1.5, 2.0]), ("k3", [0.002, 0.01]),
+                                        **args)
+    monkeypatch.setenv("POLARSMC_STORE_MODE", "verify")
+    calls = []
+    real = sensitivity.sensitivity_map.uncached
+
+    def counted(*a, **kw):
+        calls.append(kw["x"][1] + kw["y"][1])
+        return real(*a, **kw)
+
+    monkeypatch.setattr(sensitivity.sensitivity_map, "uncached", counted)
+    assert sensitivity.sensitivity_map(("k0", [1.5, 2.0]), ("k3", [0.002, 0.01]),
+                                       **args).equals(table)
+    assert len(calls) == 3 and all(len(c) == 2 for c in calls)   # 3 one-point maps
+    meta, = where.glob("sensitivity_map-*.json")
+    assert json.loads(meta.read_text())["verified_how"] == "3 of its 4 points re-run"
+    # the foil: one changed chattering index in the stored map fails its check
+    monkeypatch.setattr(store, "_VERIFIED", set())
+    monkeypatch.setattr(sensitivity, "RECHECK_MIN", 4)            # every point
+    path, = where.glob("sensitivity_map-*.pkl")
+    bad = table.copy()
+    bad.iloc[3, bad.columns.get_loc("chattering")] *= 1 + 1e-15
+    payload = pickle.dumps(bad, protocol=5)
+    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
+    record = json.loads(meta.read_text())
+    record.pop("verified")
+    meta.write_text(json.dumps(record))
+    with pytest.raises(store.StoreMismatch, match="k0 = 2.0, k3 = 0.01 of 4 re-run"):
+        sensitivity.sensitivity_map(("k0", [1.5, 2.0]), ("k3", [0.002, 0.01]), **args)

@@ -99,7 +99,29 @@ def chattering_index(result, *, after: float) -> np.ndarray:
     return tv / span
 
 
-@stored("sensitivity_map", ignore=("executor",))
+#: Verify mode's share of a stored sensitivity map's points run again, and the fewest.
+RECHECK_SHARE = 0.1
+RECHECK_MIN = 3
+
+
+def _recheck(arguments: dict, table):
+    """Verify mode's check of a stored sensitivity map: a seeded sample of its points run
+    again, each as a one-point map (every point runs the same cases with the same seed),
+    and compared with the stored rows."""
+    size = min(len(table), max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * len(table)))))
+    picks = np.sort(np.random.default_rng(20041).choice(len(table), size=size,
+                                                         replace=False))
+    (xn, xs), (yn, ys) = arguments["x"], arguments["y"]
+    points = [(xv, yv) for xv in xs for yv in ys]          # the map's own order
+    for i in picks:
+        xv, yv = points[i]
+        fresh = sensitivity_map.uncached(**{**arguments, "x": (xn, [xv]), "y": (yn, [yv])})
+        if not fresh.equals(table.iloc[[int(i)]]):
+            return False, f"point {xn} = {xv}, {yn} = {yv} of {size} re-run"
+    return True, f"{size} of its {len(table)} points re-run"
+
+
+@stored("sensitivity_map", ignore=("executor",), check=_recheck)
 def sensitivity_map(x: tuple[str, list], y: tuple[str, list], *,
                     options: Options | None = None, disturbance: Disturbance | None = None,
                     cases=None, seed: int = 0, after: float = 20.0,
