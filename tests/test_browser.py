@@ -90,11 +90,41 @@ def test_book_has_pages():
     assert any(p.startswith("book/") for p in PAGES)
 
 
-@pytest.mark.parametrize("page", PAGES or ["(none)"])
-def test_page_loads_cleanly(page, server, browser):
-    _need(page != "(none)", "book not built")
+#: The window the reader's column is measured in: a laptop screen, where the theme shows
+#: the navigation beside the text.
+VIEWPORT = {"width": 1366, "height": 768}
+
+#: Opens what the reader can open (hidden inputs, dropdowns) so that it is measured too.
+_EXPAND = """() => {
+    document.querySelectorAll('details').forEach(d => { d.open = true; });
+    document.querySelectorAll('.toggle-hidden')
+        .forEach(e => e.classList.remove('toggle-hidden'));
+}"""
+_MEASURE = """() => Array.from(document.querySelectorAll('article pre'))
+    .filter(p => p.offsetParent !== null)
+    .map(p => ({scrollWidth: p.scrollWidth, clientWidth: p.clientWidth, text: p.innerText}))"""
+_LINKS = """() => ({
+    executed: Array.from(document.querySelectorAll('a.btn-download-executed-button'))
+        .map(a => a.getAttribute('href')),
+    source: Array.from(document.querySelectorAll('a.btn-download-source-button'))
+        .map(a => a.getAttribute('href')),
+    title: (document.querySelector('h1') || {textContent: ''}).textContent})"""
+
+#: Each page as one visit found it, for every test that reads it (the tests of this file
+#: run in one process: ``--dist loadfile``); a page loads and typesets its math once.
+_VISITS: dict = {}
+
+
+def _visit(page, server, browser):
+    """Open ``page`` once, as a reader would at :data:`VIEWPORT`, and keep what the
+    tests check: the problems of loading it (console errors, failed or external
+    requests, HTTP errors, MathJax errors or untypeset math, broken images), its download
+    links and title, and, with every dropdown opened, its HTML, its code blocks' widths
+    and the path it ended on."""
+    if page in _VISITS:
+        return _VISITS[page]
     problems = []
-    ctx = browser.new_context()
+    ctx = browser.new_context(viewport=VIEWPORT)
     pg = ctx.new_page()
     pg.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
     pg.on("pageerror", lambda e: problems.append(f"page error: {e}"))
@@ -113,23 +143,39 @@ def test_page_loads_cleanly(page, server, browser):
 
     pg.on("request", on_request)
     pg.on("response", on_response)
-    pg.goto(f"{server}/{page}", wait_until="networkidle")
-    has_math = pg.evaluate("() => document.querySelector('.math, span.math, div.math') !== null")
-    if has_math:
-        pg.wait_for_function("() => window.MathJax && MathJax.startup && MathJax.startup.promise",
-                             timeout=15000)
-        pg.evaluate("() => MathJax.startup.promise")
-        n_err = pg.evaluate("() => document.querySelectorAll('mjx-merror, .MathJax_Error').length")
-        if n_err:
-            problems.append(f"{n_err} MathJax errors")
-        raw = pg.evaluate(r"""() => Array.from(document.querySelectorAll('.math'))
-            .filter(e => !e.querySelector('mjx-container')).length""")
-        if raw:
-            problems.append(f"{raw} math elements not typeset")
-    broken = pg.evaluate("""() => Array.from(document.images)
-        .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)""")
-    problems += [f"broken image: {src}" for src in broken]
-    ctx.close()
+    try:
+        pg.goto(f"{server}/{page}", wait_until="networkidle")
+        links = pg.evaluate(_LINKS)
+        if pg.evaluate("() => document.querySelector('.math') !== null"):
+            pg.wait_for_function("() => window.MathJax && MathJax.startup "
+                                 "&& MathJax.startup.promise", timeout=15000)
+            pg.evaluate("() => MathJax.startup.promise")
+            n_err = pg.evaluate(
+                "() => document.querySelectorAll('mjx-merror, .MathJax_Error').length")
+            if n_err:
+                problems.append(f"{n_err} MathJax errors")
+            raw = pg.evaluate(r"""() => Array.from(document.querySelectorAll('.math'))
+                .filter(e => !e.querySelector('mjx-container')).length""")
+            if raw:
+                problems.append(f"{raw} math elements not typeset")
+        broken = pg.evaluate("""() => Array.from(document.images)
+            .filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src)""")
+        problems += [f"broken image: {src}" for src in broken]
+        pg.evaluate(_EXPAND)
+        measures = pg.evaluate(_MEASURE)
+        html = pg.content()
+        shown = urlparse(pg.url).path.lstrip("/")    # index.html redirects to book/
+    finally:
+        ctx.close()
+    _VISITS[page] = {"problems": problems, "links": links, "html": html,
+                     "measures": measures, "shown": shown}
+    return _VISITS[page]
+
+
+@pytest.mark.parametrize("page", PAGES or ["(none)"])
+def test_page_loads_cleanly(page, server, browser):
+    _need(page != "(none)", "book not built")
+    problems = _visit(page, server, browser)["problems"]
     assert not problems, "\n".join(problems)
 
 
@@ -159,24 +205,21 @@ def test_notebook_pages_offer_the_executed_notebook(page, server, browser):
 
     source = _source_of(page)
     assert source is not None, f"{page}: no source in book/"
+    links = _visit(page, server, browser)["links"]
+    executed, src, title = links["executed"], links["source"], links["title"]
     ctx = browser.new_context()
-    pg = ctx.new_page()
     base = f"{server}/{page}"
-    pg.goto(base, wait_until="domcontentloaded")
-    executed = pg.query_selector_all("a.btn-download-executed-button")
-    src = pg.query_selector_all("a.btn-download-source-button")
-    title = pg.evaluate("() => document.querySelector('h1').textContent")
     try:
         assert len(src) == 1, f"{page}: {len(src)} source links"
         if source.suffix != ".ipynb":
             assert not executed, f"{page} is not a notebook but links an executed one"
             return
         assert len(executed) == 1, f"{page}: {len(executed)} executed-notebook links"
-        href = executed[0].get_attribute("href")
+        href = executed[0]
         assert not urlparse(href).scheme, f"{page}: {href} is not a relative link"
         nb = nbformat.reads(_fetch(ctx, base, href), as_version=4)
         nbformat.validate(nb)
-        raw = nbformat.reads(_fetch(ctx, base, src[0].get_attribute("href")), as_version=4)
+        raw = nbformat.reads(_fetch(ctx, base, src[0]), as_version=4)
         heading = next(c.source for c in nb.cells if c.cell_type == "markdown")
         heading = heading.splitlines()[0].lstrip("# ").strip()
         assert heading in title, f"{page}: the executed notebook is {heading!r}"
@@ -185,10 +228,6 @@ def test_notebook_pages_offer_the_executed_notebook(page, server, browser):
     finally:
         ctx.close()
 
-
-#: The window the reader's column is measured in: a laptop screen, where the theme shows
-#: the navigation beside the text.
-VIEWPORT = {"width": 1366, "height": 768}
 
 #: Problems the page checks find that this book tolerates for now, as (page, a piece of
 #: the problem's text) -> why.  Each lies in a notebook's code, outside the pages this
@@ -211,17 +250,6 @@ KNOWN: dict[tuple[str, str], str] = {
 #: is not staleness.
 MACHINE_DEPENDENT = {("book/18_environment.html", "numba threads, numpy"),
                      ("book/18_environment.html", "'built from commit")}
-
-#: Opens what the reader can open (hidden inputs, dropdowns) so that it is measured too.
-_EXPAND = """() => {
-    document.querySelectorAll('details').forEach(d => { d.open = true; });
-    document.querySelectorAll('.toggle-hidden')
-        .forEach(e => e.classList.remove('toggle-hidden'));
-}"""
-_MEASURE = """() => Array.from(document.querySelectorAll('article pre'))
-    .filter(p => p.offsetParent !== null)
-    .map(p => ({scrollWidth: p.scrollWidth, clientWidth: p.clientWidth, text: p.innerText}))"""
-
 
 def _read_built(path):
     """The built book's file at ``path`` (text for HTML, "" otherwise), or None."""
@@ -262,20 +290,8 @@ def _known(page, problem):
 @pytest.mark.parametrize("page", PAGES or ["(none)"])
 def test_page_reads_cleanly(page, server, browser):
     _need(page != "(none)", "book not built")
-    ctx = browser.new_context(viewport=VIEWPORT)
-    pg = ctx.new_page()
-    try:
-        pg.goto(f"{server}/{page}", wait_until="networkidle")
-        if pg.evaluate("() => document.querySelector('.math') !== null"):
-            pg.wait_for_function("() => window.MathJax && MathJax.startup "
-                                 "&& MathJax.startup.promise", timeout=15000)
-            pg.evaluate("() => MathJax.startup.promise")
-        pg.evaluate(_EXPAND)
-        measures = pg.evaluate(_MEASURE)
-        html = pg.content()
-        shown = urlparse(pg.url).path.lstrip("/")    # index.html redirects to book/
-    finally:
-        ctx.close()
+    seen = _visit(page, server, browser)
+    shown, html, measures = seen["shown"], seen["html"], seen["measures"]
     found = reader_problems(shown, html, measures)
     used = {_known(shown, p) for probs in found.values() for p in probs}
     stale = [k for k in KNOWN if k[0] == shown and k not in used | MACHINE_DEPENDENT]
