@@ -118,6 +118,26 @@ def test_the_gif_has_one_image_per_frame(s4, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["s4.gif"]
 
 
+def test_a_saved_frame_is_drawn_once_and_the_file_is_the_same(two, tmp_path, monkeypatch):
+    """Saving skips matplotlib's extra draw of each frame (the writer draws it again):
+    the GIF has the same bytes as with both draws, from half the drawing."""
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    draws = []
+    real = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw",
+                        lambda self, *a, **k: (draws.append(1), real(self, *a, **k))[1])
+    once = write_gif(two, tmp_path / "once.gif", step=0.5, fps=4, dpi=30).read_bytes()
+    n_once = len(draws)
+    monkeypatch.setattr(animation.RobotAnimation, "_post_draw", FuncAnimation._post_draw)
+    draws.clear()
+    twice = write_gif(two, tmp_path / "twice.gif", step=0.5, fps=4, dpi=30).read_bytes()
+    assert once == twice
+    frames = 7                                        # 0, 0.5, ..., 3 s
+    assert n_once <= frames + 2 and len(draws) >= 2 * frames, (n_once, len(draws))
+
+
 class _Boom(Exception):
     pass
 

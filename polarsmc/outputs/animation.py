@@ -169,6 +169,14 @@ class RobotAnimation(FuncAnimation):
         super().__init__(fig, self.draw_frame, frames=len(indices), interval=interval,
                          blit=False, cache_frame_data=False, repeat=True)
 
+    def _post_draw(self, framedata, blit):
+        # While saving, matplotlib draws each frame twice: here (draw_idle) and again in
+        # the writer's grab_frame (savefig, at the writer's dpi), whose drawing is the
+        # one written.  The first is skipped then: the same files, half the drawing.
+        if getattr(self._fig.canvas, "_is_saving", False):
+            return
+        super()._post_draw(framedata, blit)
+
     def draw_frame(self, k: int):
         """Set the artists to frame ``k``; returns them."""
         self._draw_was_started = True           # drawn: no "deleted without rendering"
