@@ -304,3 +304,36 @@ def test_verify_checks_a_stored_sensitivity_map_by_a_sample_of_its_points(where,
     meta.write_text(json.dumps(record))
     with pytest.raises(store.StoreMismatch, match="k0 = 2.0, k3 = 0.01 of 4 re-run"):
         sensitivity.sensitivity_map(("k0", [1.5, 2.0]), ("k3", [0.002, 0.01]), **args)
+
+
+def test_verify_checks_a_stored_posture_study_by_a_sample_of_its_runs(where, monkeypatch):
+    """Each sampled run gets its own stream of the batch's seed, so the sample matches
+    under the default (Gaussian) disturbance; one changed number fails it."""
+    import hashlib
+    import pickle
+
+    from polarsmc.model.scenarios import scenario
+    from polarsmc.studies import experiments
+
+    monkeypatch.setattr(experiments, "RECHECK_MIN", 4)
+    args = dict(reference=scenario(1, duration=2.0).reference,
+                postures=experiments.random_postures(12, seed=3), seed=5, label="P")
+    study = experiments.initial_posture_study(**args)
+    monkeypatch.setenv("POLARSMC_STORE_MODE", "verify")
+    assert experiments.initial_posture_study(**args)["summary"].equals(study["summary"])
+    meta, = where.glob("initial_posture_study-*.json")
+    assert json.loads(meta.read_text())["verified_how"] == "4 of its 12 runs re-run"
+    # the foil: every run rechecked, one final distance changed by one part in 1e15
+    monkeypatch.setattr(store, "_VERIFIED", set())
+    monkeypatch.setattr(experiments, "RECHECK_MIN", 12)
+    path, = where.glob("initial_posture_study-*.pkl")
+    bad = {**study, "summary": study["summary"].copy()}
+    col = bad["summary"].columns.get_loc("position_error")
+    bad["summary"].iloc[7, col] *= 1 + 1e-15
+    payload = pickle.dumps(bad, protocol=5)
+    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
+    record = json.loads(meta.read_text())
+    record.pop("verified")
+    meta.write_text(json.dumps(record))
+    with pytest.raises(store.StoreMismatch, match="12 of its 12 runs re-run"):
+        experiments.initial_posture_study(**args)

@@ -96,7 +96,39 @@ def random_postures(n: int, *, seed: int, rho_max: float = 60.0) -> list[Posture
                     rng.uniform(-np.pi, np.pi)) for _ in range(n)]
 
 
-@stored("initial_posture_study")
+#: Verify mode's share of a stored initial-posture study's runs run again, and the fewest.
+RECHECK_SHARE = 0.05
+RECHECK_MIN = 16
+
+
+def _posture_cases(reference, postures, label, which):
+    return [Case(reference=reference, robot=postures[i], label=f"{label}{i}") for i in which]
+
+
+def _recheck_postures(arguments: dict, stored):
+    """Verify mode's check of a stored :func:`initial_posture_study`: a seeded sample of
+    its runs run again, each from its own posture with its own stream of the batch's
+    seed (:func:`~polarsmc.sim.arguments.as_seed_sequences`: run ``i`` draws from the
+    root's ``i``-th child whatever the batch), and compared with the stored rows."""
+    from ..sim.arguments import as_seed_sequences
+
+    n = len(arguments["postures"])
+    size = min(n, max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * n))))
+    sample = np.sort(np.random.default_rng(20041).choice(n, size=size, replace=False))
+    streams = as_seed_sequences(arguments["seed"], n)
+    cases = _posture_cases(arguments["reference"], arguments["postures"],
+                           arguments["label"], sample)
+    result = simulate(cases, seed=[streams[i] for i in sample],
+                      options=arguments["options"], disturbance=arguments["disturbance"],
+                      record_interval=None)
+    fresh = result.summary()
+    fresh["converged"] = arguments["tolerance"].met(fresh)
+    kept = stored["summary"].iloc[sample].reset_index(drop=True)
+    same = fresh.drop(columns="run").equals(kept.drop(columns="run"))
+    return same, f"{size} of its {n} runs re-run"
+
+
+@stored("initial_posture_study", check=_recheck_postures)
 def initial_posture_study(reference, postures, *, options: Options | None = None,
                           disturbance: Disturbance | None = None, seed=0,
                           tolerance: Tolerance = CONVERGED, label: str = "run"):
@@ -126,8 +158,7 @@ def initial_posture_study(reference, postures, *, options: Options | None = None
         ``converged`` column), and the shares ``converged``, ``failed`` (diverged or
         singular) and the ``median_settling_time`` of the converged runs.
     """
-    cases = [Case(reference=reference, robot=p, label=f"{label}{i}")
-             for i, p in enumerate(postures)]
+    cases = _posture_cases(reference, postures, label, range(len(postures)))
     result = simulate(cases, seed=seed, options=options, disturbance=disturbance,
                       record_interval=None)
     summary = result.summary()
