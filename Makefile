@@ -81,11 +81,12 @@ pdf: venv
 # _build/results (polarsmc/studies/store.py): the build computes each once, and every
 # chapter that asks the same question reads it.  So that nbval's second execution still
 # computes the stored numbers again, make test runs it with POLARSMC_STORE_MODE=verify:
-# each stored study is checked once in the new process, a map by re-running a seeded
-# 2 % of its runs (at least 64), any other study whole, bit for bit (tests get a store
-# of their own: conftest.py).  What this checks that the identity tests do not: the
+# each stored study is checked once in the new process, bit for bit: a region map by
+# re-running a seeded 2 % of its runs (at least 64), a sensitivity map a tenth of its
+# points, an initial-posture study 5 % of its runs, any other study whole (tests get a
+# store of their own: conftest.py).  What this checks that the identity tests do not: the
 # book's own pipeline (its arguments, seeds, ordering and tables) gives the same bytes
-# in a new process; it costs the book's cheap cells once more and 2 % of its maps.
+# in a new process; it costs the book's cheap cells once more and those samples.
 XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
 	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST) --durations=25

@@ -30,7 +30,8 @@ every number.
 Modes.  ``$POLARSMC_STORE_MODE=verify`` checks every entry once in the new process (the
 entry's record notes it, so another process asking the same question reads it): the
 study is computed again and its pickled bytes compared, or, for a study that says how
-(``check``), a seeded sample of it is: a map re-runs a sample of its cells.  A
+(``check``), a seeded sample of it is: a region map re-runs a sample of its cells, a
+sensitivity map of its points, an initial-posture study of its runs.  A
 difference raises :class:`StoreMismatch`.  This is the reproducibility check of
 ``make test`` (see the Makefile).
 """
