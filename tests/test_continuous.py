@@ -195,19 +195,21 @@ def test_a_run_stopped_by_settle_says_so_in_its_message():
     assert r.message[0].startswith("stopped at t = ") and "settle = 0.5 s" in r.message[0]
 
 
-def test_a_stall_is_called_as_it_was_with_ten_times_the_crawl():
-    """``Options.crawl_steps`` (200) against the 2,000 it was: the exact reading's small
-    circle map gives every run the same status and every run that does not stall the
-    same row, in fewer steps; one step of crawl (the foil) calls other runs stalled."""
+def test_a_crawl_of_200_calls_the_exact_maps_stalls_as_the_default_does():
+    """Chapter 09's exact-reading maps call a stall after 200 steps of crawl, not the
+    default 2,000: on a small circle map of that reading every run has the same status
+    and every run that does not stall the same row, in fewer steps; a crawl of 1 (the
+    foil) calls other runs stalled."""
     from dataclasses import replace
 
+    from polarsmc.sim.params import CRAWL_STEPS
     from polarsmc.studies.regions import region_map
 
     exact = Options(system="continuous", derivative="exact")
-    assert exact.crawl_steps == 200
-    now, was, foil = (region_map("circle", n=6, headings=4,
+    assert exact.crawl_steps == CRAWL_STEPS == 2000
+    was, now, foil = (region_map("circle", n=6, headings=4,
                                  options=replace(exact, crawl_steps=c))
-                      for c in (200, 2000, 1))
+                      for c in (2000, 200, 1))
     stalled = now["status"] == "stalled"
     assert stalled.sum() > 10                       # there are stalls to call
     assert (now["status"] == was["status"]).all()

@@ -684,13 +684,14 @@ ORIGIN_RULES = Origin.names()
 SYSTEMS = System.names()
 
 MAX_SUBSTEPS = 1000
-#: ``Options.crawl_steps``' default: the accepted steps under 10 µs in a row after which
-#: a continuous run is "stalled".  It was 2,000; at 200 the book's exact-reading maps
-#: (four 16 x 16 x 8 maps, 4,649 stalls) give every run the same status, and every run
-#: that does not stall the same bits, in a sixth of the solver steps (measured; half the
-#: stalls begin within 1.3e-5 s of the start).  09's refinement check re-runs the exact
-#: reading with 2,000, and tests/test_continuous.py holds a small map to it.
-CRAWL_STEPS = 200
+#: ``Options.crawl_steps``' default: the accepted steps under 10 us in a row after which
+#: a continuous run is "stalled".  A lower crawl is a choice per study, measured where it
+#: is made: at 200 the exact reading's four 16 x 16 x 8 maps of chapter 09 (4,649 stalls,
+#: half of them within 1.3e-5 s of the start) give every run the same status, and every
+#: run that does not stall the same bits, in a sixth of the solver steps; but the repaired
+#: law's line map with the 1e10 guard at k0 = 0.65 (chapter 13) has a run whose large
+#: transient takes more than 200 steps under 10 us and then converges.
+CRAWL_STEPS = 2000
 MAX_CRAWL_STEPS = 10**6
 
 #: The range of :attr:`Options.rtol` in which a relative tolerance means something.
@@ -801,7 +802,8 @@ class Options:
     crawl_steps : int
         A continuous run whose accepted steps stay below 10 µs for this many steps in a
         row ends "stalled": its step has collapsed onto a discontinuity of the
-        right-hand side.  1 to ``MAX_CRAWL_STEPS``; the default :data:`CRAWL_STEPS`.
+        right-hand side, or a transient needs such steps.  1 to ``MAX_CRAWL_STEPS``;
+        the default :data:`CRAWL_STEPS` (2,000).
     early_exit : float or None
         If set, a run stops (status ``"ok"``) once its errors have stayed within
         ``settle_distance`` and ``settle_heading`` for this long (s): for sweeps that only
