@@ -223,6 +223,23 @@ def test_an_empty_store_says_so(where):
     assert "holds nothing" in store.records_markdown(where)
 
 
+def _store_instead(where, study, bad):
+    """Put ``bad`` in place of the one stored entry of ``study`` (a whole, checksummed
+    entry, as the store writes it) and forget that it was verified, so that verify mode
+    checks it again."""
+    import hashlib
+    import pickle
+
+    path, = where.glob(f"{study}-*.pkl")
+    payload = pickle.dumps(bad, protocol=5)
+    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
+    meta = path.with_suffix(".json")
+    record = json.loads(meta.read_text())
+    record.pop("verified")
+    meta.write_text(json.dumps(record))
+    store._VERIFIED.clear()
+
+
 def test_verify_checks_a_stored_map_by_a_sample_and_catches_a_changed_run(where,
                                                                           monkeypatch):
     from polarsmc.studies import regions
@@ -234,17 +251,9 @@ def test_verify_checks_a_stored_map_by_a_sample_and_catches_a_changed_run(where,
     meta, = where.glob("region_map-*.json")
     assert "runs re-run" in json.loads(meta.read_text())["verified_how"]
     # the foil: a stored table with one changed number fails its check
-    monkeypatch.setattr(store, "_VERIFIED", set())
-    path, = where.glob("region_map-*.pkl")
-    import pickle
     bad = table.copy()
     bad.iloc[0, bad.columns.get_loc("x0")] += 1e-12
-    payload = pickle.dumps(bad, protocol=5)
-    import hashlib
-    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
-    record = json.loads(meta.read_text())
-    record.pop("verified")
-    meta.write_text(json.dumps(record))
+    _store_instead(where, "region_map", bad)
     monkeypatch.setattr(regions, "RECHECK_MIN", 16)  # the whole 16-run map
     with pytest.raises(store.StoreMismatch, match="16 of its 16 runs re-run"):
         regions.region_map("point", n=4, headings=1, options=Options(dt=1e-2))
@@ -268,9 +277,6 @@ def test_the_command_line_never_uses_the_store(where, tmp_path, capsys):
 
 def test_verify_checks_a_stored_sensitivity_map_by_a_sample_of_its_points(where,
                                                                           monkeypatch):
-    import hashlib
-    import pickle
-
     from polarsmc.model.scenarios import scenario
     from polarsmc.studies import sensitivity
 
@@ -292,16 +298,10 @@ def test_verify_checks_a_stored_sensitivity_map_by_a_sample_of_its_points(where,
     meta, = where.glob("sensitivity_map-*.json")
     assert json.loads(meta.read_text())["verified_how"] == "3 of its 4 points re-run"
     # the foil: one changed chattering index in the stored map fails its check
-    monkeypatch.setattr(store, "_VERIFIED", set())
     monkeypatch.setattr(sensitivity, "RECHECK_MIN", 4)            # every point
-    path, = where.glob("sensitivity_map-*.pkl")
     bad = table.copy()
     bad.iloc[3, bad.columns.get_loc("chattering")] *= 1 + 1e-15
-    payload = pickle.dumps(bad, protocol=5)
-    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
-    record = json.loads(meta.read_text())
-    record.pop("verified")
-    meta.write_text(json.dumps(record))
+    _store_instead(where, "sensitivity_map", bad)
     with pytest.raises(store.StoreMismatch, match="k0 = 2.0, k3 = 0.01 of 4 re-run"):
         sensitivity.sensitivity_map(("k0", [1.5, 2.0]), ("k3", [0.002, 0.01]), **args)
 
@@ -309,9 +309,6 @@ def test_verify_checks_a_stored_sensitivity_map_by_a_sample_of_its_points(where,
 def test_verify_checks_a_stored_posture_study_by_a_sample_of_its_runs(where, monkeypatch):
     """Each sampled run gets its own stream of the batch's seed, so the sample matches
     under the default (Gaussian) disturbance; one changed number fails it."""
-    import hashlib
-    import pickle
-
     from polarsmc.model.scenarios import scenario
     from polarsmc.studies import experiments
 
@@ -324,16 +321,10 @@ def test_verify_checks_a_stored_posture_study_by_a_sample_of_its_runs(where, mon
     meta, = where.glob("initial_posture_study-*.json")
     assert json.loads(meta.read_text())["verified_how"] == "4 of its 12 runs re-run"
     # the foil: every run rechecked, one final distance changed by one part in 1e15
-    monkeypatch.setattr(store, "_VERIFIED", set())
     monkeypatch.setattr(experiments, "RECHECK_MIN", 12)
-    path, = where.glob("initial_posture_study-*.pkl")
     bad = {**study, "summary": study["summary"].copy()}
     col = bad["summary"].columns.get_loc("position_error")
     bad["summary"].iloc[7, col] *= 1 + 1e-15
-    payload = pickle.dumps(bad, protocol=5)
-    path.write_bytes(store.MAGIC + hashlib.sha256(payload).digest() + payload)
-    record = json.loads(meta.read_text())
-    record.pop("verified")
-    meta.write_text(json.dumps(record))
+    _store_instead(where, "initial_posture_study", bad)
     with pytest.raises(store.StoreMismatch, match="12 of its 12 runs re-run"):
         experiments.initial_posture_study(**args)
