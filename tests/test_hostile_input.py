@@ -132,6 +132,29 @@ def test_bad_scheduler_addresses_are_one_line(address, tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_refused_scheduler_leaves_no_half_built_client(tmp_path, capsys):
+    """distributed's LoopRunners share one lock, and a half-built Client that the
+    garbage collector freed later, inside the next Client's start, deadlocked a test
+    run; the CLI collects it before it reports the address."""
+    pytest.importorskip("distributed")
+    import gc
+
+    from distributed import Client
+
+    gc.collect()
+    enabled = gc.isenabled()
+    gc.disable()                      # only the CLI's own collection may free it
+    try:
+        _refused(["sweep", "--map", "point", "--grid", "2", "--headings", "1", "--out",
+                  str(tmp_path / "m.csv"), "--scheduler", "garbage", "--no-progress"],
+                 capsys, "dask scheduler", "garbage")
+        left = [o for o in gc.get_objects() if isinstance(o, Client)]
+    finally:
+        if enabled:
+            gc.enable()
+    assert left == [], left
+
+
 def test_an_empty_selection_gives_an_empty_frame_with_the_columns():
     r = simulate(scenario(1), duration=0.02)
     full = r.to_frame()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import json
 import math
 import multiprocessing.context
@@ -568,6 +569,7 @@ def _executor(args):
 
         @contextlib.contextmanager
         def dask():
+            failure = None
             try:
                 client = Client(args.scheduler, timeout=10)
             except (OSError, TimeoutError, ValueError, TypeError, AssertionError) as exc:
@@ -575,8 +577,16 @@ def _executor(args):
                 # use (tls:// without a security configuration); distributed's loop
                 # runner can also fail an internal assert when a client does not start
                 # (seen once under load with foo://x:1)
+                failure = str(exc)
+            if failure is not None:
+                # The half-built Client, freed with the traceback, is collected here.
+                # Left to the garbage collector, its __del__ (close, then LoopRunner.stop)
+                # can run inside the next Client's LoopRunner.start, which holds the lock
+                # that every LoopRunner shares: a deadlock (a fresh-clone test run hung
+                # in test_bad_scheduler_addresses_are_one_line, both workers idle).
+                gc.collect()
                 raise UsageError(f"cannot reach the dask scheduler {args.scheduler}: "
-                                 f"{exc}") from None
+                                 f"{failure}")
             with client:
                 yield client.get_executor()
         return dask()
