@@ -27,7 +27,7 @@ from ..sim.params import Disturbance, Options, ParameterError
 from ..model.reference import Posture
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
-from .store import stored
+from .store import recheck_sample, stored
 
 __all__ = ["Tolerance", "CONVERGED", "AT_POINT", "SCENARIO4_SPEED", "random_postures",
            "initial_posture_study", "sweep", "verdict", "determinant_along", "g_along",
@@ -113,8 +113,8 @@ def _recheck_postures(arguments: dict, stored):
     from ..sim.arguments import as_seed_sequences
 
     n = len(arguments["postures"])
-    size = min(n, max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * n))))
-    sample = np.sort(np.random.default_rng(20041).choice(n, size=size, replace=False))
+    sample = recheck_sample(n, RECHECK_SHARE, RECHECK_MIN)
+    size = len(sample)
     streams = as_seed_sequences(arguments["seed"], n)
     cases = _posture_cases(arguments["reference"], arguments["postures"],
                            arguments["label"], sample)

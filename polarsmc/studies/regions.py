@@ -30,7 +30,7 @@ from ..sim.params import SETTLE, Actuators, Disturbance, Gains, Options
 from ..model.reference import Posture, Reference
 from ..model.scenarios import scenario
 from ..laws.surfaces import sliding_variable, tracking_errors
-from .store import stored
+from .store import recheck_sample, stored
 
 __all__ = ["MapSpec", "MAPS", "HEADLINE", "HEADLINE_MAX_STEP", "HEADLINE_SETTLE",
            "UNDETERMINED", "FAILURES", "map_spec",
@@ -205,12 +205,10 @@ RECHECK_MIN = 64
 
 def _recheck(arguments: dict, table):
     """Verify mode's check of a stored map: a seeded sample of its cells run again."""
-    size = min(len(table), max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * len(table)))))
-    rng = np.random.default_rng(20041)
-    sample = np.sort(rng.choice(np.asarray(table.index), size=size, replace=False))
+    sample = recheck_sample(np.asarray(table.index), RECHECK_SHARE, RECHECK_MIN)
     fresh = region_map.uncached(**{**arguments, "cells": sample})
     same = fresh.equals(table.loc[sample])
-    return same, f"{size} of its {len(table)} runs re-run"
+    return same, f"{len(sample)} of its {len(table)} runs re-run"
 
 
 @stored("region_map", ignore=("executor", "progress"), check=_recheck)

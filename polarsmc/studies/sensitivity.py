@@ -21,7 +21,7 @@ from .experiments import CONVERGED, Tolerance, run_tasks
 from ..sim.params import Disturbance, Gains, Options
 from ..model.scenarios import scenarios
 from ..sim.simulate import simulate
-from .store import stored
+from .store import recheck_sample, stored
 
 __all__ = ["PARAMETERS", "with_parameters", "chattering_index", "sensitivity_map"]
 
@@ -108,9 +108,8 @@ def _recheck(arguments: dict, table):
     """Verify mode's check of a stored sensitivity map: a seeded sample of its points run
     again, each as a one-point map (every point runs the same cases with the same seed),
     and compared with the stored rows."""
-    size = min(len(table), max(RECHECK_MIN, int(np.ceil(RECHECK_SHARE * len(table)))))
-    picks = np.sort(np.random.default_rng(20041).choice(len(table), size=size,
-                                                         replace=False))
+    picks = recheck_sample(len(table), RECHECK_SHARE, RECHECK_MIN)
+    size = len(picks)
     (xn, xs), (yn, ys) = arguments["x"], arguments["y"]
     points = [(xv, yv) for xv in xs for yv in ys]          # the map's own order
     for i in picks:

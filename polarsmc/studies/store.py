@@ -54,7 +54,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["stored", "canonical", "directory", "package_key", "dependencies", "study_key",
-           "records", "label", "prune", "records_markdown", "disabled", "StoreMismatch"]
+           "records", "label", "prune", "records_markdown", "disabled", "StoreMismatch",
+           "recheck_sample"]
 
 PACKAGE = Path(__file__).resolve().parents[1]
 ROOT = PACKAGE.parent
@@ -366,6 +367,22 @@ def _lookup(name: str, arguments: dict, compute, check=None, source=None):
             return result
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def recheck_sample(population, share: float, least: int) -> np.ndarray:
+    """Verify mode's seeded sample for a study's ``check``: ``share`` of ``population``
+    (an int n for ``range(n)``, or an array), at least ``least`` of it, sorted; the same
+    draw in every process.
+
+    Examples
+    --------
+    >>> recheck_sample(10, 0.1, 3).tolist()
+    [2, 4, 8]
+    """
+    n = population if isinstance(population, (int, np.integer)) else len(population)
+    size = min(n, max(least, int(np.ceil(share * n))))
+    return np.sort(np.random.default_rng(20041).choice(population, size=size,
+                                                       replace=False))
 
 
 def stored(name: str | None = None, *, ignore: tuple[str, ...] = (), check=None):
