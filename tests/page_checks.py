@@ -31,6 +31,7 @@ The rules:
 from __future__ import annotations
 
 import ast
+import functools
 import re
 from collections.abc import Callable, Iterable
 from pathlib import PurePosixPath
@@ -50,8 +51,11 @@ TITLE_CALLS = ("suptitle(", "set_title(", "title=")
 IMAGE_NAME = re.compile(r"^\S*\.(png|jpe?g|svg|gif|webp)$", re.I)
 
 
+@functools.lru_cache(maxsize=4)
 def soup_of(html: str) -> BeautifulSoup:
-    """The parsed page."""
+    """The parsed page, parsed once for all the checks of a page: every check only reads
+    it (none may change it).  The browser test's pages are up to 0.7 MB of HTML, and
+    parsing one takes about half a second."""
     return BeautifulSoup(html, "html.parser")
 
 
@@ -223,10 +227,13 @@ def internal_target(page: str, href: str) -> tuple[str, str] | None:
     return str(PurePosixPath(path)), unquote(url.fragment)
 
 
-def _anchors(html: str) -> set[str]:
-    soup = soup_of(html)
-    return ({el["id"] for el in soup.find_all(id=True)}
-            | {el["name"] for el in soup.find_all("a", attrs={"name": True})})
+@functools.lru_cache(maxsize=256)
+def _anchors(html: str) -> frozenset[str]:
+    """The ids and anchor names a page defines; each page is read once however many
+    pages link to it (every chapter links every other one in the navigation)."""
+    soup = BeautifulSoup(html, "html.parser")
+    return frozenset({el["id"] for el in soup.find_all(id=True)}
+                     | {el["name"] for el in soup.find_all("a", attrs={"name": True})})
 
 
 def dead_links(html: str, page: str, read: Callable[[str], str | None]) -> list[str]:

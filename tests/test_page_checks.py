@@ -61,6 +61,27 @@ def test_dead_links_and_missing_anchors_are_flagged():
     assert "no #nowhere in book/a.html" in found[2]
 
 
+def test_each_linked_page_is_parsed_once_and_a_changed_one_again(monkeypatch):
+    """Every chapter links every other one (the navigation), so the browser test read
+    each target again for each page that links it: 577 parses of up to 0.7 MB for 22
+    pages.  The anchors are kept by the page's text, so a page that changed is read
+    anew and its new anchors count."""
+    parsed = []
+    real = pc.BeautifulSoup
+    monkeypatch.setattr(pc, "BeautifulSoup", lambda html, *a: parsed.append(html)
+                        or real(html, *a))
+    pc.soup_of.cache_clear(), pc._anchors.cache_clear()
+    files = {f"book/{k}.html": page(f"<h2 id='s{k}'>{k}</h2>" + "".join(
+        f"<a href='{j}.html#s{j}'>{j}</a>" for j in range(4))) for k in range(4)}
+    for name, html in files.items():
+        assert pc.dead_links(html, name, files.get) == []
+    # once for the page's own checks (soup_of), once for its anchors (_anchors)
+    assert len(parsed) == 8 and all(parsed.count(h) == 2 for h in files.values())
+    files["book/3.html"] = page("<h2 id='moved'>3</h2>")
+    found = pc.dead_links(files["book/0.html"], "book/0.html", files.get)
+    assert found == ["link '3' -> 3.html#s3: no #s3 in book/3.html"], found
+
+
 def test_figures_need_a_title_a_caption_or_text_after_them():
     def cell(code, alt="../_images/x.png"):
         return (f"<div class='cell'><div class='cell_input'><pre>{code}</pre></div>"
