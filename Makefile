@@ -2,6 +2,13 @@
 # The venv is installed by uv (locked in environment.lock, bootstrapped by pip from the
 # lock's own hashed entry): the same hash-checked wheels as pip installs, in about 25 s
 # instead of pip's 170 s on this 2-core machine (measured; see the commit).
+# uv, unlike pip, compiles the installed modules to bytecode only when asked
+# (--compile-bytecode: 37 s for a fresh venv here, against 2 s).  Without it, where
+# PYTHONDONTWRITEBYTECODE is set (as on the build machine), no process ever writes a
+# .pyc, and every one (each notebook's kernel, each CLI a test starts) compiled numba,
+# pandas, matplotlib... from source: `polarsmc run --scenario all` took 5.3 s instead of
+# 2.4 s, chapter 13's imports in a kernel 4.9 s instead of 1.3 s.  The book's recipe
+# compiles polarsmc itself, whose sources change after the venv is made.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -18,7 +25,7 @@ $(STAMP): environment.lock pyproject.toml
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps --only-binary :all: \
 	    -r $(VENV)/uv.txt
 	$(BIN)/uv pip install --quiet --require-hashes --no-deps --only-binary :all: \
-	    --python $(BIN)/python -r environment.lock
+	    --compile-bytecode --python $(BIN)/python -r environment.lock
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 >/dev/null
 	touch $(STAMP)
@@ -50,6 +57,7 @@ book: $(BOOK)
 
 $(BOOK): $(STAMP) $(BOOK_SRC)
 	rm -f $(BOOK)
+	$(BIN)/python -m compileall -q polarsmc
 	$(BIN)/python book/_ext/downloads.py prepare $(CACHE) $(NOTEBOOKS)
 	$(BIN)/python -m polarsmc.studies.store prune
 	$(BIN)/python -m polarsmc.sim.warm

@@ -344,3 +344,42 @@ def test_every_chapter_names_itself_in_the_results_store():
         if code and f'polarsmc.studies.store.label("{nb.stem}")' not in code[0]:
             unlabelled.append(nb.name)
     assert not unlabelled, f"first code cell does not call store.label: {unlabelled}"
+
+
+#: What a chapter's kernel imports before its first number (chapter 13's first cells).
+_KERNEL_IMPORTS = ("import polarsmc.studies.store, polarsmc.studies.regions, numba, "
+                   "pandas, matplotlib.pyplot, scipy.integrate, IPython")
+_UNCOMPILED = """
+import importlib.util, os, sys, sysconfig
+{imports}
+roots = (sysconfig.get_paths()["purelib"], sys.argv[1])
+files = {{getattr(m, "__file__", None) for m in list(sys.modules.values())}}
+mine = [f for f in files if f and f.endswith(".py") and f.startswith(roots)]
+print(len(mine))
+print(*sorted(f for f in mine
+              if not os.path.exists(importlib.util.cache_from_source(f))), sep="\\n")
+"""
+
+
+def test_the_modules_a_kernel_imports_are_compiled_to_bytecode():
+    """`make venv` installs with --compile-bytecode and `make book` compiles polarsmc.
+    Where PYTHONDONTWRITEBYTECODE is set (the build machine), no process writes a .pyc,
+    so without them every kernel and every CLI a test starts compiled numba, pandas and
+    matplotlib from source again (5.3 s instead of 2.4 s for `polarsmc run --scenario
+    all`).  A venv that uv made without the flag has a .pyc for 494 of 11,890 modules."""
+    import subprocess
+    import sys
+
+    if Path(sys.prefix).resolve() != (ROOT / ".venv").resolve():
+        pytest.skip("not the project's venv (`make venv` makes it)")
+    if not (ROOT / "_build" / "book.keys").is_file():
+        pytest.skip("the book is not built: `make book` compiles polarsmc")
+    code = _UNCOMPILED.format(imports=_KERNEL_IMPORTS)
+    r = subprocess.run([sys.executable, "-c", code, str(ROOT / "polarsmc")],
+                       env=dict(os.environ, PYTHONDONTWRITEBYTECODE="1"),
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    count, *missing = [line for line in r.stdout.splitlines() if line]
+    assert int(count) > 500, count                   # the imports did reach the venv
+    assert not missing, f"{len(missing)} of {count} imported modules have no .pyc: " \
+        f"{missing[:5]}"
