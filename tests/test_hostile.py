@@ -182,10 +182,24 @@ def _as_at_a_terminal():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def _interrupt_after(args, sig, delay):
+def _catches(pid: int, sig) -> bool:
+    """Whether process ``pid`` has a handler for ``sig`` (its ``SigCgt`` mask)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    return False
+
+
+def _interrupt_while_starting(args, sig):
+    """Signal the command line as soon as the package's start-up handler exists (the
+    first thing ``import polarsmc`` does), while numba is still being imported."""
     p = subprocess.Popen(CLI + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, cwd=ROOT, preexec_fn=_as_at_a_terminal)
-    time.sleep(delay)
+    deadline = time.monotonic() + 60
+    while p.poll() is None and not _catches(p.pid, signal.SIGTERM) \
+            and time.monotonic() < deadline:
+        time.sleep(0.001)
+    assert p.poll() is None, "the command line ended before it could be signalled"
     p.send_signal(sig)
     out, err = p.communicate(timeout=120)
     return p.returncode, err
@@ -194,11 +208,14 @@ def _interrupt_after(args, sig, delay):
 @pytest.mark.parametrize("sig, status, word", [(signal.SIGINT, 130, "interrupted"),
                                                (signal.SIGTERM, 143, "terminated")])
 def test_a_signal_while_the_cli_starts_gives_its_status_and_one_line(sig, status, word):
-    """0.3 s in, the process is still importing numba (about 1 s here), before
-    cli.main's handlers exist; the package answers for it (found under load by xdist)."""
-    code, err = _interrupt_after(["run", "--scenario", "1", "--duration", "1"], sig, 0.3)
+    """While the process is still importing numba, before cli.main's handlers exist, the
+    package answers for it (found under load by xdist).  The signal used to come 0.3 s
+    in, which under load could be before Python had reached the package (exit -15)."""
+    code, err = _interrupt_while_starting(["run", "--scenario", "1", "--duration", "1"],
+                                          sig)
     assert code == status, err
-    assert err.count("\n") == 1 and word in err and "Traceback" not in err
+    assert err.count("\n") == 1 and f"{word} while starting" in err, err
+    assert "Traceback" not in err
 
 
 #: The command line, saying on stdout when it starts simulating, so that a test can signal
