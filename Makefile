@@ -104,7 +104,7 @@ bench: venv
 	$(BIN)/python benchmarks/cli_floor.py
 	$(BIN)/python benchmarks/continuous.py
 	$(BIN)/python benchmarks/settle.py
-	$(BIN)/python benchmarks/book.py
+	$(BIN)/python benchmarks/book.py --alone
 
 # the newcomer's two commands timed from a fresh clone of HEAD (about ten minutes;
 # --alone adds make test alone from a second clone): benchmarks/fresh.py

@@ -9,6 +9,12 @@
    ``record_timing`` on, and a cell's time is its ``shell.execute_reply`` less its
    ``iopub.execute_input`` timestamp (the kernel's own work, not the queueing).
 
+4. With --alone, every chapter on its own, one after another, each in a new kernel
+   (compiled code warm): once reading the build's results store (a reader who opens a
+   chapter after `make book`) and once with an empty store of its own (the chapter
+   computing every number it shows, as on a fresh clone); ``--alone warm`` times only
+   the first.  The target (issue 21) is <= 30 s for every chapter.
+
 Prints the tables and writes them to benchmarks/book.json.  Targets (issue 21): the book
 from a clean _build in <= 180 s.  Options: --reuse reads the current build's cache
 instead of building afresh (no build or nbval timing); --cells N times the cells of the
@@ -80,11 +86,42 @@ def cell_seconds(notebook) -> list:
     return rows
 
 
+def alone_seconds(notebooks, store: str | None) -> dict:
+    """``{notebook: seconds}`` of each notebook executed alone in a new kernel, from the
+    kernel's start to its shutdown; ``store`` is ``$POLARSMC_STORE`` for the kernels
+    (None: the build's), a new empty directory per notebook when it is ``"empty"``."""
+    import tempfile
+
+    import nbformat
+    from nbclient import NotebookClient
+
+    seconds = {}
+    saved = os.environ.get("POLARSMC_STORE")
+    try:
+        for notebook in notebooks:
+            path = ROOT / notebook
+            nb = nbformat.read(path, as_version=4)
+            with tempfile.TemporaryDirectory() as empty:
+                if store == "empty":
+                    os.environ["POLARSMC_STORE"] = empty
+                t0 = time.perf_counter()
+                NotebookClient(nb, timeout=1800, kernel_name="python3", resources={
+                    "metadata": {"path": str(path.parent)}}).execute()
+                seconds[notebook] = round(time.perf_counter() - t0, 1)
+            print(f"  {notebook:32s} {seconds[notebook]:7.1f}", flush=True)
+    finally:
+        os.environ.pop("POLARSMC_STORE", None)
+        if saved is not None:
+            os.environ["POLARSMC_STORE"] = saved
+    return seconds
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true")
     ap.add_argument("--no-nbval", action="store_true")
     ap.add_argument("--cells", type=int, default=3)
+    ap.add_argument("--alone", nargs="?", const="both", choices=["both", "warm"])
     args = ap.parse_args(argv)
     figures = {"reused_build": args.reuse}
     figures["load_average_at_start"] = [round(x, 2) for x in os.getloadavg()]
@@ -114,8 +151,20 @@ def main(argv=None) -> int:
         print(f"\n{'notebook':28s} {'cell':>4s} {'s':>7s}  first line")
         for r in cells[:10]:
             print(f"{r['notebook']:28s} {r['cell']:4d} {r['seconds']:7.2f}  {r['first_line']}")
+    if args.alone:
+        readings = {"the build's store": None, "an empty store": "empty"}
+        if args.alone == "warm":
+            readings.pop("an empty store")
+        figures["alone_s"] = {}
+        for reading, store in readings.items():
+            print(f"\neach chapter alone, reading {reading}:")
+            times = alone_seconds(list(per_nb), store)
+            figures["alone_s"][reading] = times
+            slow = {k: v for k, v in times.items() if v > 30.0}
+            print(f"  slowest {max(times.values()):.1f} s; over 30 s: "
+                  + (", ".join(f"{k} {v:.0f} s" for k, v in slow.items()) or "none"))
     figures["load_average_at_end"] = [round(x, 2) for x in os.getloadavg()]
-    figures["targets"] = {"book_clean_build_s": 180}
+    figures["targets"] = {"book_clean_build_s": 180, "chapter_alone_s": 30}
     if "book_clean_build_s" in figures:
         figures["all_targets_met"] = figures["book_clean_build_s"] <= 180
     OUT.write_text(json.dumps(figures, indent=2) + "\n")
