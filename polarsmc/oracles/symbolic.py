@@ -427,8 +427,9 @@ def sliding_jacobian(kind: str = "M"):
     e = sp.Matrix([re, pe, te])
     at0 = {re: 0, pe: 0, te: 0, st: 0}
     ds = -sp.Matrix([G]).jacobian(e) / sp.diff(G, st)
+    # not simplified: sympy's simplify took 1.7-2.7 s a surface, and the lambdified
+    # matrix gives the same numbers (within 4e-16 relative, measured at 200 references)
     jac = (field.jacobian(e) + field.diff(st) * ds).subs(at0)
-    jac = sp.simplify(jac)
     symbols = [rr, ar, vr, k0, k1, k2, k3, w, wt]
     equilibrium = [sp.simplify(x.subs(at0)) for x in list(field) + [G]]
     return {"jacobian": jac, "symbols": symbols, "equilibrium": equilibrium,

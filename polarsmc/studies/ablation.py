@@ -19,6 +19,7 @@ from ..sim.simulate import simulate
 from .experiments import CONVERGED
 from .refinement import longer_horizon
 from .regions import MAPS, map_verdict, region_map
+from .store import stored
 
 __all__ = ["ablation", "k0_sweep", "point_at_horizon"]
 
@@ -113,6 +114,7 @@ def k0_sweep(k0s, systems: dict, *, n: int = 8, point_k0s=(0.0, Repaired().k0),
     return pd.DataFrame(rows).T.rename_axis("k0"), maps
 
 
+@stored("point_at_horizon")
 def point_at_horizon(k0s, *, n: int = 16, factor: float = 4.0,
                      kinematic=(), **options):
     """The repaired law's point map for each ``k0``, with the runs not settled at the

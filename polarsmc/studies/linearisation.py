@@ -18,15 +18,14 @@ does.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from ..laws.surfaces import abs_smooth
 
 __all__ = ["sliding_field", "lyapunov_matrix", "lyapunov_region", "trajectories_decrease"]
-
-
-def _sat(x, w):
-    return np.clip(x / w, -1.0, 1.0)
 
 
 def sliding_field(e, rho_r, a_r, v_r, *, k0, k1, k2, k3, w, w_theta, kind="M"):
@@ -58,34 +57,45 @@ def sliding_field(e, rho_r, a_r, v_r, *, k0, k1, k2, k3, w, w_theta, kind="M"):
     (0.0, 0.0)
     """
     re, pe, te = (float(x) for x in e)
-    c = 1.0 if kind == "M" else -1.0
+    r0, r1, r2, st = _field(re, pe, te, float(rho_r), float(a_r), float(v_r), float(k0),
+                            float(k1), float(k2), float(k3), float(w), float(w_theta),
+                            1.0 if kind == "M" else -1.0)
+    return np.array([r0, r1, r2]), st
+
+
+@njit(cache=True)
+def _field(re, pe, te, rho_r, a_r, v_r, k0, k1, k2, k3, w, w_theta, c):
+    """:func:`sliding_field`'s arithmetic, compiled: the three rates and ``s_theta``.
+
+    Compiled because the region estimate and the trajectories call it tens of thousands
+    of times, and each call bisects about fifty times: in Python, 10 s of chapter
+    "Repaired law" went to it."""
     rc, a = rho_r + re, a_r + pe - te
-    rr_dot, pr_dot = v_r * np.cos(a_r), -v_r * np.sin(a_r) / rho_r
-    sr, sf = _sat(re, w), _sat(pe, w)
-    g2 = c * (np.sin(a) * sr + np.cos(a) * sf)
-    gam = np.sin(a) * (k1 * re - rr_dot) + rc * np.cos(a) * (k2 * pe - pr_dot)
-
-    def G(x):
-        return x + k0 * abs_smooth(x, w_theta)[0] * g2 + c * gam
-
+    rr_dot, pr_dot = v_r * math.cos(a_r), -v_r * math.sin(a_r) / rho_r
+    sr, sf = min(max(re / w, -1.0), 1.0), min(max(pe / w, -1.0), 1.0)
+    sa, ca = math.sin(a), math.cos(a)
+    g2 = c * (sa * sr + ca * sf)
+    gam = sa * (k1 * re - rr_dot) + rc * ca * (k2 * pe - pr_dot)
     lo, hi = -1.0, 1.0                     # G increases with slope >= 1 - sqrt(2) k0
-    while G(lo) > 0:
+    while lo + k0 * abs_smooth(lo, w_theta)[0] * g2 + c * gam > 0:
         lo *= 2
-    while G(hi) < 0:
+    while hi + k0 * abs_smooth(hi, w_theta)[0] * g2 + c * gam < 0:
         hi *= 2
-    if G(0.0) == 0.0:
+    if k0 * abs_smooth(0.0, w_theta)[0] * g2 + c * gam == 0.0:
         lo = hi = 0.0
     for _ in range(200):
         if hi - lo <= 1e-15 * max(1.0, abs(lo)):
             break
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if G(mid) < 0 else (lo, mid)
+        if mid + k0 * abs_smooth(mid, w_theta)[0] * g2 + c * gam < 0:
+            lo = mid
+        else:
+            hi = mid
     st = 0.5 * (lo + hi)
     h = abs_smooth(st, w_theta)[0]
-    rates = np.array([-k1 * re - k0 * sr * h - c * st * np.sin(a),
-                      -k2 * pe - (k0 * sf * h + c * st * np.cos(a)) / rc,
-                      st - k3 * te])
-    return rates, st
+    return (-k1 * re - k0 * sr * h - c * st * sa,
+            -k2 * pe - (k0 * sf * h + c * st * ca) / rc,
+            st - k3 * te, st)
 
 
 def lyapunov_matrix(J):

@@ -18,6 +18,7 @@ from ..model.scenarios import scenario
 from ..sim.params import Disturbance
 from ..sim.simulate import simulate
 from .repair import reaching_residual
+from .store import stored
 
 __all__ = ["reaching_summary", "reaching_table", "reaching_escape", "lyapunov_rise_table",
            "reaching_until_flip", "layer_return", "growth_bound_along"]
@@ -60,6 +61,7 @@ def reaching_summary(result, run: int = 0) -> dict:
             "within bound": bool((dv <= bound + 1e-3 * (1 + bound.abs())).all())}
 
 
+@stored("reaching_table")
 def reaching_table(options, kinds, *, runs=(1, 4), law: str | None = None,
                    bound: float = 0.5, sample_period: float = 0.01,
                    duration: float = 3.0, record_interval: float = 1e-3):
