@@ -51,7 +51,9 @@ class Draws:
 
     def __init__(self, seed_sequences, disturbance: params.Disturbance, dt: float,
                  every: int = 1):
-        self.gens = streams(seed_sequences)
+        random = disturbance.kind not in ("none", "worst", "constant", "sine")
+        # only the random kinds draw: a generator per run is 15 us, 0.3 s for a map
+        self.gens = streams(seed_sequences) if random else []
         self.d = disturbance
         self.dt = dt
         self.every = every

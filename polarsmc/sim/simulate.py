@@ -166,13 +166,17 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     rec = _nan_signals((n, max(n_rec, 1)))
     final = _nan_signals((n,))
     draws = Draws(seeds, disturbance, dt, every)
-    dist = np.zeros((n, min(block, n_steps), 2))
+    # f = 0 of these kinds in continuous time: its loop reads 0 past the buffer's end, so
+    # it needs none (zeroing one took 0.4 s of a 2 x 10^4-run map)
+    quiet = kernel is run_continuous_block and disturbance.kind in ("none", "worst")
+    dist = np.zeros((n, 0 if quiet else min(block, n_steps), 2))
 
     k = 0
     while k <= n_steps:
         k_stop = min(k + block - 1, n_steps)
         m = min(k_stop, n_steps - 1) - k + 1           # disturbance periods in this block
-        draws.fill(dist, k, m)
+        if not quiet:
+            draws.fill(dist, k, m)
         if kernel is run_block:
             kernel(k, k_stop, n_steps, rec_every, state, gains_rec, opt, seg_t, seg_v, seg_w,
                    n_seg, dist, tally, rec, final)

@@ -170,16 +170,16 @@ def map_cases(name, n: int = 50, headings: int = 4):
     if spec.centre is not None:
         xr, yr = spec.centre
     side = np.linspace(-spec.half_width, spec.half_width, n)
-    rows, cases = [], []
-    for th in map_headings(headings, spec.reference.start.theta):
-        for dx in side:
-            for dy in side:
-                x0, y0 = xr + dx, yr + dy
-                rho, phi, _ = cartesian_to_polar(x0, y0, th)
-                cases.append(Case(spec.reference, Posture(rho, phi, th),
-                                  duration=spec.duration, label=f"{spec.name}-{len(cases)}"))
-                rows.append((x0, y0, th))
-    return spec, cases, pd.DataFrame(rows, columns=["x0", "y0", "theta0"])
+    # heading, then x, then y: the order of the cells (the same bits as posture by
+    # posture, checked over every map's grid, at a twentieth of the time)
+    theta0 = np.repeat(map_headings(headings, spec.reference.start.theta), n * n)
+    x0 = xr + np.tile(np.repeat(side, n), headings)
+    y0 = yr + np.tile(side, n * headings)
+    rho, phi, _ = cartesian_to_polar(x0, y0, theta0)
+    cases = [Case(spec.reference, Posture(r, p, th), duration=spec.duration,
+                  label=f"{spec.name}-{j}")
+             for j, (r, p, th) in enumerate(zip(rho.tolist(), phi.tolist(), theta0.tolist()))]
+    return spec, cases, pd.DataFrame({"x0": x0, "y0": y0, "theta0": theta0})
 
 
 def _initial_determinant(case: Case, gains: Gains, options: Options, lg) -> float:
