@@ -29,6 +29,33 @@ def test_map_grid_is_centred_on_the_reference_start():
     assert (x, y, th) == pytest.approx(tuple(grid.iloc[7]))
 
 
+def test_map_cells_run_heading_then_x_then_y_with_each_posture_exact():
+    """The grid made in one array call equals the posture-by-posture loop, cell by cell
+    and bit for bit (a foil: the loop with x and y swapped differs)."""
+    from polarsmc.model.kinematics import cartesian_to_polar
+    from polarsmc.studies.regions import map_headings
+
+    spec, cases, grid = map_cases("circle", n=4, headings=2)
+    xr, yr, _ = spec.reference.start.cartesian()
+    side = np.linspace(-spec.half_width, spec.half_width, 4)
+
+    def loop(swap=False):
+        out = []
+        for th in map_headings(2, spec.reference.start.theta):
+            for a in side:
+                for b in side:
+                    dx, dy = (b, a) if swap else (a, b)
+                    out.append((xr + dx, yr + dy, th))
+        return out
+
+    assert list(grid.itertuples(index=False, name=None)) == loop()
+    assert list(grid.itertuples(index=False, name=None)) != loop(swap=True)
+    for (x0, y0, th), case in zip(loop(), cases):
+        rho, phi, _ = cartesian_to_polar(x0, y0, th)
+        assert (case.robot.rho, case.robot.phi, case.robot.theta) == (rho, phi, th)
+    assert [c.label for c in cases] == [f"circle-{j}" for j in range(len(cases))]
+
+
 @pytest.fixture(scope="module")
 def cases():
     ref = scenario(1).reference

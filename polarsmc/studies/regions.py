@@ -170,15 +170,15 @@ def map_cases(name, n: int = 50, headings: int = 4):
     if spec.centre is not None:
         xr, yr = spec.centre
     side = np.linspace(-spec.half_width, spec.half_width, n)
-    # heading, then x, then y: the order of the cells (the same bits as posture by
-    # posture, checked over every map's grid, at a twentieth of the time)
+    # heading, then x, then y: the order of the cells.  One array call gives the same
+    # bits as a call per posture (compared on the four maps' grids) in a third of the time
     theta0 = np.repeat(map_headings(headings, spec.reference.start.theta), n * n)
     x0 = xr + np.tile(np.repeat(side, n), headings)
     y0 = yr + np.tile(side, n * headings)
     rho, phi, _ = cartesian_to_polar(x0, y0, theta0)
+    polar = zip(rho.tolist(), phi.tolist(), theta0.tolist())
     cases = [Case(spec.reference, Posture(r, p, th), duration=spec.duration,
-                  label=f"{spec.name}-{j}")
-             for j, (r, p, th) in enumerate(zip(rho.tolist(), phi.tolist(), theta0.tolist()))]
+                  label=f"{spec.name}-{j}") for j, (r, p, th) in enumerate(polar)]
     return spec, cases, pd.DataFrame({"x0": x0, "y0": y0, "theta0": theta0})
 
 
