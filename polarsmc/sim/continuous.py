@@ -9,13 +9,6 @@ instant, a change of the reference's velocity, an instant where the held disturb
 changes (if there is one), the end of a block, or more than ``max_step``; near the origin
 it is also short enough that the reference cannot pass through ``rho_eps`` unseen.
 
-The step size follows the usual rule (``0.9 err^(-1/5)``, within ``[0.2, 5]`` times the
-last step), and a step that needed a retry is not followed by a longer one (Hairer,
-Norsett and Wanner, *Solving Ordinary Differential Equations I*, II.4).  The paper's law
-is discontinuous (its ``sgn``), so its steps are often retried: on the 50 x 50 x 8 line
-map 42 % of the tried steps were rejected with the step allowed to grow at once, 31 %
-without, and the tries fell by 14 % (measured; the smooth velocity law's 2 % hardly moved).
-
 The bookkeeping at each accepted instant is the sampled loop's own
 (:func:`polarsmc.sim.sampled._instant`): the same laws, records, checks and tallies, with the
 integrals over the step just taken.
@@ -261,9 +254,7 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
                 st.phi, st.phi_r, f1, f2, t, st.pc1)
         err = dopri5_closed_loop(y, h, args, kk, y_stage, y_new, opt.atol, opt.rtol, False)
         tally[i].steps += 1
-        rejected = False
         while not err <= 1.0 or tally[i].steps > budget:
-            rejected = True
             if tally[i].steps > budget:
                 _stop(st, Status.STALLED, t)
                 return
@@ -284,8 +275,6 @@ def _run_continuous(i, k_start, k_stop, n_steps, rec_every, state, gains, opt, s
         _tally(tally[i], t, h, False, mode, distance, final[i], st.v, st.omega, u1, u2, opt)
         t_new = limit if t + h >= limit - tiny else t + h
         grow = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
-        if rejected:                  # no longer step right after a retry
-            grow = min(grow, 1.0)
         st.h = h * grow
         st.x, st.y, st.theta, st.v, st.omega = y_new[0], y_new[1], y_new[2], y_new[3], y_new[4]
         if opt.limited:                   # the saturated integrator's bound, exactly
