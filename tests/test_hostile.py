@@ -300,6 +300,35 @@ def test_interrupted_reproduce_leaves_the_old_output(sig, status, word, phase, r
     assert [p.name for p in tmp_path.iterdir()] == ["out"]          # no temporary left
 
 
+@pytest.mark.parametrize("sig, status, word", SIGNALS)
+def test_a_signal_swallowed_on_the_way_still_keeps_the_old_output(
+        sig, status, word, reproduced, tmp_path, monkeypatch, capsys):
+    """Library code can swallow the exception that a signal's handler raises (a
+    fresh-clone run once saw SIGTERM during reproduce's writing end with status 0); the
+    command line raises it again before the rename, so the old output stays.  Without
+    that check the command finishes with status 0 and replaces it."""
+    import polarsmc.outputs.plotting as plotting
+
+    out = tmp_path / "out"
+    shutil.copytree(reproduced, out)
+    manifest0 = (out / "manifest.json").read_text()
+    figure = plotting.scenario_figure
+
+    def swallowing(*args, **kwargs):
+        try:
+            os.kill(os.getpid(), sig)
+            time.sleep(2)                  # the handler runs (and raises) in here
+        except BaseException:              # swallowed, as library code might
+            pass
+        return figure(*args, **kwargs)
+
+    monkeypatch.setattr(plotting, "scenario_figure", swallowing)
+    code = main(["reproduce", "--out", str(out), "--seed", "5"])
+    _interrupted(code, capsys.readouterr().err, status, word)
+    assert (out / "manifest.json").read_text() == manifest0
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]          # no temporary left
+
+
 def test_api_cases_seed_and_block_hostile_values():
     for bad in (dict(seed=True), dict(seed=1.5), dict(seed="1"), dict(seed=[1, -1]),
                 dict(block=0), dict(block=2.0), dict(block=True), dict(duration="1"),

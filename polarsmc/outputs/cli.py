@@ -769,8 +769,25 @@ def _version() -> str:
         return "unknown"
 
 
+#: The signals that asked this command line to stop (cleared by :func:`main`).
+_STOPPED: list = []
+
+
 def _on_sigterm(signum, frame):
+    _STOPPED.append(signum)
     raise Terminated()
+
+
+def _on_sigint(signum, frame):
+    _STOPPED.append(signum)
+    raise KeyboardInterrupt()
+
+
+def _still_wanted() -> None:
+    """Before an output is renamed into place (:data:`files.BEFORE_COMMIT`): raise again
+    what a signal raised, in case library code swallowed it on the way."""
+    if _STOPPED:
+        raise Terminated() if _STOPPED[0] == signal.SIGTERM else KeyboardInterrupt()
 
 
 def _error(message: str, status: int) -> int:
@@ -789,12 +806,17 @@ def main(argv=None) -> int:
     interrupted (SIGINT), 143 terminated (SIGTERM), leaving no partial file under a final
     name (a parallel sweep cancels its queued work and stops its workers at once).  A closed stdout (``polarsmc run ... | head``) ends quietly.
     """
-    called = argv is not None          # from Python: put SIGTERM back afterwards
+    from . import files
+
+    called = argv is not None          # from Python: put the handlers back afterwards
     argv = sys.argv[1:] if argv is None else argv
+    _STOPPED.clear()
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:                 # not the main thread: leave SIGTERM alone
-        previous = None
+        previous_int = signal.signal(signal.SIGINT, _on_sigint)
+    except ValueError:                 # not the main thread: leave the signals alone
+        previous = previous_int = None
+    files.BEFORE_COMMIT.append(_still_wanted)
     try:
         args = _parser().parse_args(_join_negative_triples(argv))
         if sys.stdout is None:          # started with stdout closed (>&-)
@@ -825,9 +847,12 @@ def main(argv=None) -> int:
     except Terminated:
         return _error("terminated; no partial output was left", 143)
     finally:
+        files.BEFORE_COMMIT.remove(_still_wanted)
         if called:
             if previous is not None:
                 signal.signal(signal.SIGTERM, previous)
+            if previous_int is not None:
+                signal.signal(signal.SIGINT, previous_int)
         else:                           # the work is done: a late signal changes nothing
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             signal.signal(signal.SIGTERM, signal.SIG_IGN)

@@ -18,7 +18,8 @@ import shutil
 import stat
 from pathlib import Path
 
-__all__ = ["atomic_file", "atomic_directory", "MANIFEST", "sha256", "is_output_directory",
+__all__ = ["atomic_file", "atomic_directory", "BEFORE_COMMIT", "MANIFEST", "sha256",
+           "is_output_directory",
            "foreign_reason", "temporary_name", "is_read_only"]
 
 #: What :func:`atomic_directory`'s caller records as the command in its manifest.
@@ -27,6 +28,18 @@ COMMAND = "polarsmc reproduce"
 #: Name of the file that marks a complete output directory, written last.
 MANIFEST = "manifest.json"
 
+
+#: Called, in order, just before an output is renamed into place; one that raises keeps
+#: the old output.  The command line puts here the check that no signal asked it to stop:
+#: the exception its handler raises can be swallowed by library code on the way (a
+#: fresh-clone test run once saw SIGTERM during ``reproduce``'s writing end with status 0
+#: and the new output in place), and the check raises it again before the rename.
+BEFORE_COMMIT: list = []
+
+
+def _before_commit() -> None:
+    for check in BEFORE_COMMIT:
+        check()
 
 def sha256(path: Path) -> str:
     """Hex SHA-256 of a file's bytes."""
@@ -138,6 +151,7 @@ def atomic_file(path):
             _fsync(tmp)
             if mode is not None:
                 os.chmod(tmp, mode)
+            _before_commit()
             os.replace(tmp, path)
         except OSError as exc:
             raise _renamed(exc, tmp, path) from None
@@ -263,6 +277,7 @@ def atomic_directory(path, record: dict):
         (tmp / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
         for p in tmp.iterdir():
             _fsync(p)
+        _before_commit()
         if path.exists():
             os.replace(path, old)
         os.replace(tmp, path)
