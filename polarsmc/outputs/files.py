@@ -32,14 +32,15 @@ MANIFEST = "manifest.json"
 #: Called, in order, just before an output is renamed into place; one that raises keeps
 #: the old output.  The command line puts here the check that no signal asked it to stop:
 #: the exception its handler raises can be swallowed by library code on the way (a
-#: fresh-clone test run once saw SIGTERM during ``reproduce``'s writing end with status 0
-#: and the new output in place), and the check raises it again before the rename.
+#: fresh-clone test run once saw SIGTERM during ``reproduce``'s writing end with status
+#: 0), and the check raises it again before the rename.
 BEFORE_COMMIT: list = []
 
 
 def _before_commit() -> None:
     for check in BEFORE_COMMIT:
         check()
+
 
 def sha256(path: Path) -> str:
     """Hex SHA-256 of a file's bytes."""
