@@ -60,15 +60,21 @@ def _stamp(text):
     return datetime.fromisoformat(text.replace("Z", "+00:00"))
 
 
-def cell_seconds(notebook) -> list:
-    """Execute a notebook with nbclient's timing records; one row per code cell."""
+def _execute(notebook, timeout, **options):
+    """Execute ``notebook`` in a new kernel, in its own directory; returns it executed."""
     import nbformat
     from nbclient import NotebookClient
 
     path = ROOT / notebook
     nb = nbformat.read(path, as_version=4)
-    NotebookClient(nb, timeout=900, kernel_name="python3", record_timing=True,
+    NotebookClient(nb, timeout=timeout, kernel_name="python3", **options,
                    resources={"metadata": {"path": str(path.parent)}}).execute()
+    return nb
+
+
+def cell_seconds(notebook) -> list:
+    """Execute a notebook with nbclient's timing records; one row per code cell."""
+    nb = _execute(notebook, 900, record_timing=True)
     rows = []
     for i, cell in enumerate(nb.cells):
         if cell.cell_type != "code":
@@ -92,21 +98,15 @@ def alone_seconds(notebooks, store: str | None) -> dict:
     (None: the build's), a new empty directory per notebook when it is ``"empty"``."""
     import tempfile
 
-    import nbformat
-    from nbclient import NotebookClient
-
     seconds = {}
     saved = os.environ.get("POLARSMC_STORE")
     try:
         for notebook in notebooks:
-            path = ROOT / notebook
-            nb = nbformat.read(path, as_version=4)
             with tempfile.TemporaryDirectory() as empty:
                 if store == "empty":
                     os.environ["POLARSMC_STORE"] = empty
                 t0 = time.perf_counter()
-                NotebookClient(nb, timeout=1800, kernel_name="python3", resources={
-                    "metadata": {"path": str(path.parent)}}).execute()
+                _execute(notebook, 1800)
                 seconds[notebook] = round(time.perf_counter() - t0, 1)
             print(f"  {notebook:32s} {seconds[notebook]:7.1f}", flush=True)
     finally:

@@ -773,21 +773,22 @@ def _version() -> str:
 _STOPPED: list = []
 
 
-def _on_sigterm(signum, frame):
-    _STOPPED.append(signum)
-    raise Terminated()
+def _stopping(signum) -> BaseException:
+    """What a stop signal raises: ``Terminated`` for SIGTERM, ``KeyboardInterrupt`` for
+    SIGINT (as Python's own handler)."""
+    return Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
-def _on_sigint(signum, frame):
+def _on_stop(signum, frame):
     _STOPPED.append(signum)
-    raise KeyboardInterrupt()
+    raise _stopping(signum)
 
 
 def _still_wanted() -> None:
     """Before an output is renamed into place (:data:`files.BEFORE_COMMIT`): raise again
     what a signal raised, in case library code swallowed it on the way."""
     if _STOPPED:
-        raise Terminated() if _STOPPED[0] == signal.SIGTERM else KeyboardInterrupt()
+        raise _stopping(_STOPPED[0])
 
 
 def _error(message: str, status: int) -> int:
@@ -812,8 +813,8 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     _STOPPED.clear()
     try:
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-        previous_int = signal.signal(signal.SIGINT, _on_sigint)
+        previous = signal.signal(signal.SIGTERM, _on_stop)
+        previous_int = signal.signal(signal.SIGINT, _on_stop)
     except ValueError:                 # not the main thread: leave the signals alone
         previous = previous_int = None
     files.BEFORE_COMMIT.append(_still_wanted)

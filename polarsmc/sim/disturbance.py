@@ -51,9 +51,8 @@ class Draws:
 
     def __init__(self, seed_sequences, disturbance: params.Disturbance, dt: float,
                  every: int = 1):
-        random = disturbance.kind not in ("none", "worst", "constant", "sine")
         # only the random kinds draw: a generator per run is 15 us, 0.3 s for a map
-        self.gens = streams(seed_sequences) if random else []
+        self.gens = streams(seed_sequences) if disturbance.random else []
         self.d = disturbance
         self.dt = dt
         self.every = every
@@ -77,7 +76,7 @@ class Draws:
         d = self.d
         if m <= 0:
             return
-        if d.kind in ("none", "worst"):
+        if d.zero_buffer:
             out[:, :m] = 0.0
             return
         j = (k + np.arange(m)) // self.every                # sample index of each period

@@ -250,6 +250,17 @@ class Disturbance:
             object.__setattr__(self, "sample_period",
                                check_positive("sample_period", self.sample_period))
 
+    @property
+    def random(self) -> bool:
+        """Whether the kind is drawn from each run's generator (``gaussian``, ``clipped``)."""
+        return self.kind in ("gaussian", "clipped")
+
+    @property
+    def zero_buffer(self) -> bool:
+        """Whether the loop's buffer of ``f`` stays zero: ``none`` (f = 0) and ``worst``
+        (set by the loop itself from the state)."""
+        return self.kind in ("none", "worst")
+
 
 @dataclass(frozen=True)
 class Kanayama:

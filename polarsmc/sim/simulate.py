@@ -168,7 +168,7 @@ def simulate(cases, *, gains: Gains | Sequence[Gains] | None = None,
     draws = Draws(seeds, disturbance, dt, every)
     # f = 0 of these kinds in continuous time: its loop reads 0 past the buffer's end, so
     # it needs none (zeroing one took 0.4 s of a 2 x 10^4-run map)
-    quiet = kernel is run_continuous_block and disturbance.kind in ("none", "worst")
+    quiet = kernel is run_continuous_block and disturbance.zero_buffer
     dist = np.zeros((n, 0 if quiet else min(block, n_steps), 2))
 
     k = 0

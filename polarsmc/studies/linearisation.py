@@ -64,6 +64,12 @@ def sliding_field(e, rho_r, a_r, v_r, *, k0, k1, k2, k3, w, w_theta, kind="M"):
 
 
 @njit(cache=True)
+def _surface_row(st, k0, g2, c, gam, w_theta):
+    """The surface's second row ``s_theta + k0 h(s_theta) g2 + c Gamma`` at ``st``."""
+    return st + k0 * abs_smooth(st, w_theta)[0] * g2 + c * gam
+
+
+@njit(cache=True)
 def _field(re, pe, te, rho_r, a_r, v_r, k0, k1, k2, k3, w, w_theta, c):
     """:func:`sliding_field`'s arithmetic, compiled: the three rates and ``s_theta``.
 
@@ -77,17 +83,17 @@ def _field(re, pe, te, rho_r, a_r, v_r, k0, k1, k2, k3, w, w_theta, c):
     g2 = c * (sa * sr + ca * sf)
     gam = sa * (k1 * re - rr_dot) + rc * ca * (k2 * pe - pr_dot)
     lo, hi = -1.0, 1.0                     # G increases with slope >= 1 - sqrt(2) k0
-    while lo + k0 * abs_smooth(lo, w_theta)[0] * g2 + c * gam > 0:
+    while _surface_row(lo, k0, g2, c, gam, w_theta) > 0:
         lo *= 2
-    while hi + k0 * abs_smooth(hi, w_theta)[0] * g2 + c * gam < 0:
+    while _surface_row(hi, k0, g2, c, gam, w_theta) < 0:
         hi *= 2
-    if k0 * abs_smooth(0.0, w_theta)[0] * g2 + c * gam == 0.0:
+    if _surface_row(0.0, k0, g2, c, gam, w_theta) == 0.0:
         lo = hi = 0.0
     for _ in range(200):
         if hi - lo <= 1e-15 * max(1.0, abs(lo)):
             break
         mid = 0.5 * (lo + hi)
-        if mid + k0 * abs_smooth(mid, w_theta)[0] * g2 + c * gam < 0:
+        if _surface_row(mid, k0, g2, c, gam, w_theta) < 0:
             lo = mid
         else:
             hi = mid
