@@ -104,6 +104,7 @@ bench: venv
 	$(BIN)/python benchmarks/cli_floor.py
 	$(BIN)/python benchmarks/continuous.py
 	$(BIN)/python benchmarks/settle.py
+	$(BIN)/python benchmarks/headline.py
 	$(BIN)/python benchmarks/book.py --alone
 
 # the newcomer's two commands timed from a fresh clone of HEAD (about ten minutes;
