@@ -99,6 +99,7 @@ XDIST ?= -n 2 --dist loadfile
 test: $(BOOK)
 	POLARSMC_STORE_MODE=verify $(BIN)/python -m pytest $(XDIST) --durations=25
 
+# (benchmarks/headline.py alone takes about 10 minutes on the 2-core machine)
 bench: venv
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/cli_floor.py
