@@ -63,7 +63,11 @@ def _starting_up(status: int, what: str):
 try:
     import signal as _signal
 
-    if _is_cli_process():               # cli.main installs its own handler later
+    if _is_cli_process():               # cli.main installs its own handlers later
+        # SIGINT too ends the process from its handler, not by a KeyboardInterrupt: one
+        # raised inside an extension's import can come out as another exception (numpy's
+        # C import of datetime turned it into an ImportError, a traceback and status 1)
+        _signal.signal(_signal.SIGINT, lambda *_: _starting_up(130, "interrupted"))
         _signal.signal(_signal.SIGTERM, lambda *_: _starting_up(143, "terminated"))
     from .base.numba_cache import configure as _configure_cache
 

@@ -218,6 +218,38 @@ def test_a_signal_while_the_cli_starts_gives_its_status_and_one_line(sig, status
     assert "Traceback" not in err
 
 
+#: The command line (a script named ``polarsmc``), with an import hook that does what
+#: numpy's C import did in b27: Ctrl-C arrives while numba is being imported, and the
+#: KeyboardInterrupt comes out of the import as an ImportError.
+SWALLOWING = "\n".join([
+    "import importlib.abc, os, signal, sys",
+    "class Swallow(importlib.abc.MetaPathFinder):",
+    "    def find_spec(self, name, path=None, target=None):",
+    "        if name == 'numba' and 'polarsmc' in sys.modules:",
+    "            try:",
+    "                os.kill(os.getpid(), signal.SIGINT)",
+    "                for _ in range(10 ** 6):",
+    "                    pass",
+    "            except KeyboardInterrupt:",
+    "                raise ImportError('an extension turned the interrupt into this')",
+    "        return None",
+    "sys.meta_path.insert(0, Swallow())",
+    "import polarsmc.outputs.cli as cli",
+    "sys.exit(cli.main())"])
+
+
+def test_ctrl_c_turned_into_another_error_by_an_import_still_gives_130(tmp_path):
+    """Found in b27: SIGINT 44 ms into the start, inside numpy's C import of datetime,
+    came out as an ImportError (a traceback, status 1).  The package's start-up handler
+    now ends the process itself, so nothing is raised for an extension to convert."""
+    script = tmp_path / "polarsmc"
+    script.write_text(SWALLOWING)
+    done = subprocess.run([sys.executable, str(script), "run", "--scenario", "1"],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 130, done.stderr
+    assert done.stderr == "polarsmc: interrupted while starting; nothing was written\n"
+
+
 #: The command line, saying on stdout when it starts simulating, so that a test can signal
 #: it mid-work rather than after a guessed delay.
 MARKED = [sys.executable, "-c", "\n".join([
