@@ -361,6 +361,26 @@ def test_a_signal_swallowed_on_the_way_still_keeps_the_old_output(
     assert [p.name for p in tmp_path.iterdir()] == ["out"]          # no temporary left
 
 
+@pytest.mark.parametrize("sig, status, word", SIGNALS)
+def test_a_signal_turned_into_another_error_still_gives_its_status(
+        sig, status, word, monkeypatch, capsys):
+    """As numpy's import did at start-up (b27), library code may turn the exception a
+    signal's handler raises into another error; the command line reports the signal,
+    in one line, not that error's traceback.  Without the check an ImportError escapes."""
+    import polarsmc.sim.simulate as module
+
+    def converting(*args, **kwargs):
+        try:
+            os.kill(os.getpid(), sig)
+            time.sleep(2)                  # the handler runs (and raises) in here
+        except BaseException:
+            raise ImportError("an extension turned the signal into this") from None
+
+    monkeypatch.setattr(module, "simulate", converting)
+    code = main(["run", "--scenario", "1", "--duration", "1"])
+    _interrupted(code, capsys.readouterr().err, status, word)
+
+
 def test_api_cases_seed_and_block_hostile_values():
     for bad in (dict(seed=True), dict(seed=1.5), dict(seed="1"), dict(seed=[1, -1]),
                 dict(block=0), dict(block=2.0), dict(block=True), dict(duration="1"),

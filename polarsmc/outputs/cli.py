@@ -819,14 +819,19 @@ def main(argv=None) -> int:
         previous = previous_int = None
     files.BEFORE_COMMIT.append(_still_wanted)
     try:
-        args = _parser().parse_args(_join_negative_triples(argv))
-        if sys.stdout is None:          # started with stdout closed (>&-)
-            raise UsageError("standard output is closed (>&-); nothing could be "
-                             "reported: give it a file or /dev/null")
-        command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
-        from ..studies.store import disabled
-        with disabled():                # the CLI computes what it is asked, every time
-            return command(args)
+        try:
+            args = _parser().parse_args(_join_negative_triples(argv))
+            if sys.stdout is None:      # started with stdout closed (>&-)
+                raise UsageError("standard output is closed (>&-); nothing could be "
+                                 "reported: give it a file or /dev/null")
+            command = {"run": _run, "sweep": _sweep, "reproduce": _reproduce}[args.command]
+            from ..studies.store import disabled
+            with disabled():            # the CLI computes what it is asked, every time
+                return command(args)
+        except Exception:
+            if _STOPPED:                # library code turned the signal's exception into
+                raise _stopping(_STOPPED[0]) from None      # another (an ImportError)
+            raise
     except (UsageError, ParameterError) as exc:
         return _error(f"error: {exc}", 2)
     except WorkerDied as exc:

@@ -19,8 +19,7 @@ import stat
 from pathlib import Path
 
 __all__ = ["atomic_file", "atomic_directory", "BEFORE_COMMIT", "MANIFEST", "sha256",
-           "is_output_directory",
-           "foreign_reason", "temporary_name", "is_read_only"]
+           "is_output_directory", "foreign_reason", "temporary_name", "is_read_only"]
 
 #: What :func:`atomic_directory`'s caller records as the command in its manifest.
 COMMAND = "polarsmc reproduce"
